@@ -1,0 +1,196 @@
+//! Measurements on rendered signals: pitch, amplitudes, glottal-cycle quotients and
+//! waveform similarity. Offline only (these allocate); the tests and `fulcrum figures`
+//! use them to check the paper's claims on rendered data.
+
+use crate::GlottalSample;
+
+/// Mean of a signal (0 for an empty one).
+pub fn mean(x: &[f64]) -> f64 {
+    if x.is_empty() { 0.0 } else { x.iter().sum::<f64>() / x.len() as f64 }
+}
+
+/// Half the peak-to-peak excursion: the amplitude of an oscillation about its mean.
+pub fn amplitude(x: &[f64]) -> f64 {
+    let (lo, hi) =
+        x.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| (lo.min(v), hi.max(v)));
+    if x.is_empty() { 0.0 } else { 0.5 * (hi - lo) }
+}
+
+/// Times (s) at which `x` crosses its mean upwards, linearly interpolated between
+/// samples.
+pub fn rising_crossings_s(x: &[f64], fs_hz: f64) -> Vec<f64> {
+    let m = mean(x);
+    x.windows(2)
+        .enumerate()
+        .filter(|(_, w)| w[0] - m < 0.0 && w[1] - m >= 0.0)
+        .map(|(i, w)| {
+            let frac = (m - w[0]) / (w[1] - w[0]);
+            (i as f64 + frac) / fs_hz
+        })
+        .collect()
+}
+
+/// Fundamental frequency from the mean spacing of the rising mean-crossings, Hz; `None`
+/// with fewer than three crossings. Precise for the smooth displacement X1; for signals
+/// with several crossings per period, use it on X1 instead.
+pub fn f0_hz(x: &[f64], fs_hz: f64) -> Option<f64> {
+    let c = rising_crossings_s(x, fs_hz);
+    (c.len() >= 3).then(|| (c.len() - 1) as f64 / (c[c.len() - 1] - c[0]))
+}
+
+/// Pearson correlation of two equally long signals (of their AC parts); 0 when either
+/// is constant.
+pub fn correlation(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len().min(b.len());
+    let (ma, mb) = (mean(&a[..n]), mean(&b[..n]));
+    let (mut sab, mut saa, mut sbb) = (0.0, 0.0, 0.0);
+    for (x, y) in a[..n].iter().zip(&b[..n]) {
+        let (x, y) = (x - ma, y - mb);
+        sab += x * y;
+        saa += x * x;
+        sbb += y * y;
+    }
+    if saa == 0.0 || sbb == 0.0 { 0.0 } else { sab / (saa * sbb).sqrt() }
+}
+
+/// One period of `x` starting at time `start_s` and lasting `period_s`, resampled to
+/// `n` points by linear interpolation.
+pub fn resample_period(x: &[f64], fs_hz: f64, start_s: f64, period_s: f64, n: usize) -> Vec<f64> {
+    (0..n)
+        .map(|j| {
+            let pos = (start_s + period_s * j as f64 / n as f64) * fs_hz;
+            let i = (pos.floor() as usize).min(x.len().saturating_sub(2));
+            let frac = pos - i as f64;
+            x[i] + frac * (x[i + 1] - x[i])
+        })
+        .collect()
+}
+
+/// The highest correlation of `a` with any circular shift of `b` (equal lengths): how
+/// alike two periods are in shape once aligned in time.
+pub fn aligned_correlation(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len().min(b.len());
+    let mut shifted = vec![0.0; n];
+    (0..n)
+        .map(|s| {
+            for (j, v) in shifted.iter_mut().enumerate() {
+                *v = b[(j + s) % n];
+            }
+            correlation(&a[..n], &shifted)
+        })
+        .fold(f64::NEG_INFINITY, f64::max)
+}
+
+/// The measures of the glottal cycle the paper discusses, averaged over whole cycles.
+///
+/// A cycle runs from one closure to the next. The glottis counts as closed while the exit
+/// is in contact (X2 ≤ −X02, the leak branch of eq. 5₂, where U is the constant leak);
+/// the opening phase runs from the end of contact to the flow peak, the closing phase
+/// from the peak to the next contact (Childers & Lee 1991 define the open and speed
+/// quotients this way).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CycleMetrics {
+    /// Fundamental frequency, Hz (from X1's mean-crossings).
+    pub f0_hz: f64,
+    /// Peak glottal flow, m³/s.
+    pub peak_flow_m3_per_s: f64,
+    /// Open phase / period.
+    pub open_quotient: f64,
+    /// Opening phase / closing phase; `None` if the glottis never closes.
+    pub speed_quotient: Option<f64>,
+    /// Opening phase, s.
+    pub opening_s: f64,
+    /// Closing phase, s.
+    pub closing_s: f64,
+    /// Closed phase, s.
+    pub closed_s: f64,
+    /// X1 amplitude (half peak-to-peak), m.
+    pub x1_amplitude_m: f64,
+    /// X2 amplitude (half peak-to-peak), m.
+    pub x2_amplitude_m: f64,
+    /// Number of whole cycles averaged.
+    pub cycles: usize,
+}
+
+/// Measures a steady stretch of a render. `x02_m` is the exit rest opening that defines
+/// contact. `None` if X1 does not oscillate.
+pub fn cycle_metrics(samples: &[GlottalSample], fs_hz: f64, x02_m: f64) -> Option<CycleMetrics> {
+    let x1: Vec<f64> = samples.iter().map(|s| s.x1_m).collect();
+    let x2: Vec<f64> = samples.iter().map(|s| s.x2_m).collect();
+    let u: Vec<f64> = samples.iter().map(|s| s.u_m3_per_s).collect();
+    let f0_hz = f0_hz(&x1, fs_hz)?;
+    let closed: Vec<bool> = x2.iter().map(|&v| v <= -x02_m).collect();
+    let onsets: Vec<usize> = (1..closed.len()).filter(|&i| closed[i] && !closed[i - 1]).collect();
+    let peak_flow = u.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let (x1_amplitude_m, x2_amplitude_m) = (amplitude(&x1), amplitude(&x2));
+    if onsets.len() < 2 {
+        return Some(CycleMetrics {
+            f0_hz,
+            peak_flow_m3_per_s: peak_flow,
+            open_quotient: 1.0,
+            speed_quotient: None,
+            opening_s: 0.0,
+            closing_s: 0.0,
+            closed_s: 0.0,
+            x1_amplitude_m,
+            x2_amplitude_m,
+            cycles: 0,
+        });
+    }
+    let (mut closed_n, mut opening_n, mut closing_n, mut total_n) =
+        (0usize, 0usize, 0usize, 0usize);
+    for w in onsets.windows(2) {
+        let (start, end) = (w[0], w[1]);
+        let reopen = (start..end).find(|&i| !closed[i]).unwrap_or(end);
+        let peak = (reopen..end).max_by(|&a, &b| u[a].total_cmp(&u[b])).unwrap_or(reopen);
+        closed_n += (start..end).filter(|&i| closed[i]).count();
+        opening_n += peak - reopen;
+        closing_n += end - peak;
+        total_n += end - start;
+    }
+    let cycles = onsets.len() - 1;
+    let per_cycle_s = |n: usize| n as f64 / fs_hz / cycles as f64;
+    Some(CycleMetrics {
+        f0_hz,
+        peak_flow_m3_per_s: peak_flow,
+        open_quotient: 1.0 - closed_n as f64 / total_n as f64,
+        speed_quotient: (closing_n > 0).then(|| opening_n as f64 / closing_n as f64),
+        opening_s: per_cycle_s(opening_n),
+        closing_s: per_cycle_s(closing_n),
+        closed_s: per_cycle_s(closed_n),
+        x1_amplitude_m,
+        x2_amplitude_m,
+        cycles,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sine(f: f64, fs: f64, n: usize) -> Vec<f64> {
+        (0..n).map(|i| (2.0 * core::f64::consts::PI * f * i as f64 / fs).sin()).collect()
+    }
+
+    #[test]
+    fn f0_of_a_sine_is_precise() {
+        let f = f0_hz(&sine(110.3, 22_050.0, 22_050), 22_050.0).unwrap();
+        assert!((f - 110.3).abs() < 1e-4, "{f}");
+    }
+
+    #[test]
+    fn correlation_of_opposites_is_minus_one() {
+        let a = sine(100.0, 8000.0, 800);
+        let b: Vec<f64> = a.iter().map(|v| -2.0 * v + 1.0).collect();
+        assert!((correlation(&a, &b) + 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn aligned_correlation_ignores_a_shift() {
+        let a = sine(1.0, 64.0, 64);
+        let mut b = a.clone();
+        b.rotate_left(17);
+        assert!(aligned_correlation(&a, &b) > 0.999_999);
+        assert!(correlation(&a, &b) < 0.5);
+    }
+}

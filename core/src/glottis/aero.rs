@@ -1,0 +1,106 @@
+//! Geometry and aerodynamics shared by both glottis models: the areas of eq. (5), the
+//! driving force of eqs. (6)–(12) and the flow of eq. (13).
+//!
+//! These are the paper's equations as printed, including two physically odd details kept
+//! on purpose so that the paper's figures are reproduced exactly:
+//! - eq. (5) sets an area back to the leak `2L·X0i` once the fold passes `−X0i`, so at
+//!   contact the opening jumps from 0 back to a small leak;
+//! - eq. (13) takes the flow from A2 alone, also when the glottis is divergent and its
+//!   narrowest opening is A1.
+
+use super::GlottisParams;
+
+/// Per-parameter-set constants of eqs. (5), (12) and (13), computed once whenever a
+/// parameter changes so that the per-sample path only multiplies and adds.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Aero {
+    /// 2L, m (eq. 5).
+    pub two_l_m: f64,
+    /// X01, m.
+    pub x01_m: f64,
+    /// X02, m.
+    pub x02_m: f64,
+    /// S_M·Ps/kt, N: the force of eq. (12) for a fully convergent glottis (A2/A1 → 0).
+    pub force_n: f64,
+    /// sqrt(2·Ps/(kt·ρ)), m/s: the particle velocity of eq. (13).
+    pub flow_velocity_m_per_s: f64,
+}
+
+impl Aero {
+    pub(crate) fn new(p: &GlottisParams) -> Self {
+        Self {
+            two_l_m: 2.0 * p.l_m,
+            x01_m: p.x01_m,
+            x02_m: p.x02_m,
+            force_n: p.sm_m2 * p.ps_pa / p.kt,
+            flow_velocity_m_per_s: (2.0 * p.ps_pa / (p.kt * p.rho_kg_per_m3)).sqrt(),
+        }
+    }
+
+    /// Eq. (5)₁: the entry area A1 for an entry displacement X1, m².
+    #[inline(always)]
+    pub(crate) fn entry_area_m2(&self, x1_m: f64) -> f64 {
+        opening_area(self.two_l_m, self.x01_m, x1_m)
+    }
+
+    /// Eq. (5)₂: the exit area A2 for an exit displacement X2, m².
+    #[inline(always)]
+    pub(crate) fn exit_area_m2(&self, x2_m: f64) -> f64 {
+        opening_area(self.two_l_m, self.x02_m, x2_m)
+    }
+
+    /// dA2/dX2: 2L while the exit is open, 0 on the leak branch of eq. (5)₂, m.
+    #[inline(always)]
+    pub(crate) fn exit_area_slope_m(&self, x2_m: f64) -> f64 {
+        if x2_m > -self.x02_m { self.two_l_m } else { 0.0 }
+    }
+
+    /// Eq. (12): the driving force F_M = S_M·(Ps/kt)·(1 − A2/A1) if A1 > A2, else 0, N.
+    #[inline(always)]
+    pub(crate) fn force_n(&self, a1_m2: f64, a2_m2: f64) -> f64 {
+        if a1_m2 > a2_m2 { self.force_n * (1.0 - a2_m2 / a1_m2) } else { 0.0 }
+    }
+
+    /// Eq. (13): the volume flow U = sqrt(2Ps/(kt·ρ))·A2, m³/s.
+    #[inline(always)]
+    pub(crate) fn flow_m3_per_s(&self, a2_m2: f64) -> f64 {
+        self.flow_velocity_m_per_s * a2_m2
+    }
+}
+
+/// Eq. (5): `2L(X0i + Xi)` if `Xi > −X0i`, else the leak `2L·X0i`.
+#[inline(always)]
+fn opening_area(two_l_m: f64, rest_m: f64, x_m: f64) -> f64 {
+    if x_m > -rest_m { two_l_m * (rest_m + x_m) } else { two_l_m * rest_m }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn areas_follow_eq5_including_the_leak_branch() {
+        let a = Aero::new(&GlottisParams::fig3());
+        let leak = 2.0 * 0.014 * 5e-6;
+        assert!((a.exit_area_m2(0.0) - leak).abs() < 1e-20);
+        assert!((a.exit_area_m2(1e-3) - 2.0 * 0.014 * (5e-6 + 1e-3)).abs() < 1e-18);
+        assert!(a.exit_area_m2(-4.99e-6) < 1e-9);
+        assert_eq!(a.exit_area_m2(-1e-3), leak);
+        assert_eq!(a.exit_area_slope_m(-1e-3), 0.0);
+    }
+
+    #[test]
+    fn force_is_zero_for_a_divergent_glottis() {
+        let a = Aero::new(&GlottisParams::fig3());
+        assert_eq!(a.force_n(1e-6, 2e-6), 0.0);
+        let f = a.force_n(2e-6, 1e-6);
+        assert!((f - 4.2e-5 * 300.0 / 1.1 * 0.5).abs() < 1e-15);
+    }
+
+    #[test]
+    fn flow_matches_eq13() {
+        let a = Aero::new(&GlottisParams::fig3());
+        let v = (2.0 * 300.0 / (1.1 * 1.15_f64)).sqrt();
+        assert!((a.flow_m3_per_s(1.4e-7) - v * 1.4e-7).abs() < 1e-18);
+    }
+}

@@ -1,0 +1,348 @@
+//! The glottis: one mass-spring oscillator, eq. (1), whose entry displacement X1 sets the
+//! exit displacement X2 either about a fulcrum (the seesaw model, eq. 4) or through a
+//! delayed surface wave (the comparison model, eq. 14), with the shared aerodynamics of
+//! eqs. (5), (12) and (13).
+//!
+//! Integration is the classic fourth-order Runge-Kutta method (Section 3 of the paper) in
+//! physical units with a step of 1/fs, so pitch and waveform depend on the sample rate
+//! only through the integrator's O(h⁴) error.
+
+mod aero;
+mod params;
+
+pub use params::{
+    DEFAULT_KT, DEFAULT_SM_M2, DEFAULT_TAU_S, GlottisParams, ParamError, ParamId, ParamSpec,
+};
+
+use aero::Aero;
+use core::fmt;
+
+/// Initial entry displacement X1 that makes the paper's cases oscillate, m.
+///
+/// The seesaw model is conservative (F_M depends on X1 alone), and from rest at the
+/// Fig. 3 parameters the glottis is divergent, F_M = 0 and nothing moves. Started from a
+/// displacement with zero velocity, it swings for ever at the amplitude the start set.
+/// 1 mm gives a swing of the size the paper's Fig. 3c shows (X1 and X2 of about ±1 mm).
+pub const DEFAULT_X1_START_M: f64 = 1e-3;
+
+/// How the exit displacement X2 follows the entry displacement X1.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub enum Model {
+    /// The seesaw one-mass model, eq. (4): `X2 = −r·(X1 − X0)`.
+    #[default]
+    Seesaw,
+    /// The surface-wave model the paper compares against, eq. (14) (Titze 1988;
+    /// Drioli 2002): `X2 = X1 − τ·Ẋ1`.
+    SurfaceWave,
+}
+
+impl Model {
+    /// Both models.
+    pub const ALL: [Self; 2] = [Self::Seesaw, Self::SurfaceWave];
+
+    /// Short name, as on the command line.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::Seesaw => "seesaw",
+            Self::SurfaceWave => "wave",
+        }
+    }
+
+    /// The model with this short name.
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|m| m.name() == name)
+    }
+}
+
+impl fmt::Display for Model {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// The state of the glottis after one step, in SI units.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct GlottalSample {
+    /// X1, entry displacement, m.
+    pub x1_m: f64,
+    /// X2, exit displacement, m.
+    pub x2_m: f64,
+    /// A1, entry area (eq. 5), m².
+    pub a1_m2: f64,
+    /// A2, exit area (eq. 5), m².
+    pub a2_m2: f64,
+    /// U, glottal volume flow (eq. 13), m³/s.
+    pub u_m3_per_s: f64,
+    /// dU/dt, m³/s², evaluated analytically from the state (not by differencing).
+    pub dudt_m3_per_s2: f64,
+}
+
+/// A configuration the glottis cannot run with.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ConfigError {
+    /// A parameter is out of its range.
+    Param(ParamError),
+    /// The sample rate is not a finite number within 1 kHz to 1.536 MHz.
+    SampleRate(f64),
+    /// The initial displacement is not finite or not within ±1 cm.
+    Start(f64),
+    /// A render duration that is negative, not finite or over one hour, s.
+    Duration(f64),
+}
+
+impl fmt::Display for ConfigError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            Self::Param(e) => e.fmt(f),
+            Self::SampleRate(fs) => {
+                write!(f, "sample rate {fs} Hz is outside the range [1000, 1536000] Hz")
+            }
+            Self::Start(x) => write!(f, "initial X1 {x} m is outside the range [-0.01, 0.01] m"),
+            Self::Duration(d) => write!(f, "duration {d} s is outside the range [0, 3600] s"),
+        }
+    }
+}
+
+impl std::error::Error for ConfigError {}
+
+impl From<ParamError> for ConfigError {
+    fn from(e: ParamError) -> Self {
+        Self::Param(e)
+    }
+}
+
+/// Checks a sample rate for [`Glottis`].
+pub fn check_sample_rate(fs_hz: f64) -> Result<(), ConfigError> {
+    if fs_hz.is_finite() && (1000.0..=1_536_000.0).contains(&fs_hz) {
+        Ok(())
+    } else {
+        Err(ConfigError::SampleRate(fs_hz))
+    }
+}
+
+fn check_start(x1_m: f64) -> Result<(), ConfigError> {
+    if x1_m.is_finite() && x1_m.abs() <= 0.01 { Ok(()) } else { Err(ConfigError::Start(x1_m)) }
+}
+
+/// A glottis model stepped once per sample.
+///
+/// [`tick`](Self::tick) never allocates, locks or panics; parameters, the model and the
+/// sample rate may change between any two ticks.
+#[derive(Clone, Debug)]
+pub struct Glottis {
+    model: Model,
+    params: GlottisParams,
+    aero: Aero,
+    dt_s: f64,
+    x1_start_m: f64,
+    x1_m: f64,
+    v_m_per_s: f64,
+}
+
+impl Glottis {
+    /// A glottis at `fs_hz`, started at X1 = `x1_start_m` with zero velocity.
+    pub fn new(
+        model: Model,
+        params: GlottisParams,
+        fs_hz: f64,
+        x1_start_m: f64,
+    ) -> Result<Self, ConfigError> {
+        params.validate()?;
+        check_sample_rate(fs_hz)?;
+        check_start(x1_start_m)?;
+        Ok(Self {
+            model,
+            params,
+            aero: Aero::new(&params),
+            dt_s: 1.0 / fs_hz,
+            x1_start_m,
+            x1_m: x1_start_m,
+            v_m_per_s: 0.0,
+        })
+    }
+
+    /// The model in use.
+    pub const fn model(&self) -> Model {
+        self.model
+    }
+
+    /// Switches the exit law; the mass keeps its position and velocity.
+    pub fn set_model(&mut self, model: Model) {
+        self.model = model;
+    }
+
+    /// The parameters in use.
+    pub const fn params(&self) -> &GlottisParams {
+        &self.params
+    }
+
+    /// Sets one parameter (checked; unchanged on error). Never allocates.
+    pub fn set_param(&mut self, id: ParamId, value: f64) -> Result<(), ParamError> {
+        self.params.set(id, value)?;
+        self.aero = Aero::new(&self.params);
+        Ok(())
+    }
+
+    /// Replaces every parameter (checked; unchanged on error). Never allocates.
+    pub fn set_params(&mut self, params: GlottisParams) -> Result<(), ParamError> {
+        params.validate()?;
+        self.params = params;
+        self.aero = Aero::new(&params);
+        Ok(())
+    }
+
+    /// The sample rate, Hz.
+    pub fn sample_rate_hz(&self) -> f64 {
+        1.0 / self.dt_s
+    }
+
+    /// Changes the step to 1/`fs_hz`; the state carries over.
+    pub fn set_sample_rate(&mut self, fs_hz: f64) -> Result<(), ConfigError> {
+        check_sample_rate(fs_hz)?;
+        self.dt_s = 1.0 / fs_hz;
+        Ok(())
+    }
+
+    /// Returns to the start given at construction: X1 = start, Ẋ1 = 0.
+    pub fn reset(&mut self) {
+        self.x1_m = self.x1_start_m;
+        self.v_m_per_s = 0.0;
+    }
+
+    /// Returns to X1 = `x1_m`, Ẋ1 = 0, and makes that the start for later resets.
+    pub fn reset_to(&mut self, x1_m: f64) -> Result<(), ConfigError> {
+        check_start(x1_m)?;
+        self.x1_start_m = x1_m;
+        self.reset();
+        Ok(())
+    }
+
+    /// Current entry displacement X1, m, and velocity Ẋ1, m/s.
+    pub const fn state(&self) -> (f64, f64) {
+        (self.x1_m, self.v_m_per_s)
+    }
+
+    /// The exit displacement X2 for a state: eq. (4) or eq. (14), m.
+    #[inline(always)]
+    fn exit_m(&self, x1_m: f64, v_m_per_s: f64) -> f64 {
+        match self.model {
+            Model::Seesaw => -self.params.r * (x1_m - self.params.x0_m),
+            Model::SurfaceWave => x1_m - self.params.tau_s * v_m_per_s,
+        }
+    }
+
+    /// Ẍ1 from eq. (1): `(F_M − B·Ẋ1 − K·X1)/M`, with F_M from eqs. (5) and (12).
+    #[inline(always)]
+    fn acceleration(&self, x1_m: f64, v_m_per_s: f64) -> f64 {
+        let x2_m = self.exit_m(x1_m, v_m_per_s);
+        let force_n =
+            self.aero.force_n(self.aero.entry_area_m2(x1_m), self.aero.exit_area_m2(x2_m));
+        let p = &self.params;
+        (force_n - p.b_n_s_per_m * v_m_per_s - p.k_n_per_m * x1_m) / p.m_kg
+    }
+
+    /// Advances one sample with classic RK4 and returns the new state.
+    #[inline]
+    pub fn tick(&mut self) -> GlottalSample {
+        let h = self.dt_s;
+        let (x, v) = (self.x1_m, self.v_m_per_s);
+        let a1 = self.acceleration(x, v);
+        let (x2, v2) = (x + 0.5 * h * v, v + 0.5 * h * a1);
+        let a2 = self.acceleration(x2, v2);
+        let (x3, v3) = (x + 0.5 * h * v2, v + 0.5 * h * a2);
+        let a3 = self.acceleration(x3, v3);
+        let (x4, v4) = (x + h * v3, v + h * a3);
+        let a4 = self.acceleration(x4, v4);
+        self.x1_m = x + h / 6.0 * (v + 2.0 * v2 + 2.0 * v3 + v4);
+        self.v_m_per_s = v + h / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
+        self.observe()
+    }
+
+    /// The observable quantities of the current state, without stepping.
+    pub fn observe(&self) -> GlottalSample {
+        let (x1, v) = (self.x1_m, self.v_m_per_s);
+        let x2 = self.exit_m(x1, v);
+        let a1 = self.aero.entry_area_m2(x1);
+        let a2 = self.aero.exit_area_m2(x2);
+        let dx2dt = match self.model {
+            Model::Seesaw => -self.params.r * v,
+            Model::SurfaceWave => v - self.params.tau_s * self.acceleration(x1, v),
+        };
+        let da2dt = self.aero.exit_area_slope_m(x2) * dx2dt;
+        GlottalSample {
+            x1_m: x1,
+            x2_m: x2,
+            a1_m2: a1,
+            a2_m2: a2,
+            u_m3_per_s: self.aero.flow_m3_per_s(a2),
+            dudt_m3_per_s2: self.aero.flow_velocity_m_per_s * da2dt,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn seesaw_from_rest_at_fig3_does_not_move() {
+        let mut g = Glottis::new(Model::Seesaw, GlottisParams::fig3(), 48_000.0, 0.0).unwrap();
+        for _ in 0..4800 {
+            g.tick();
+        }
+        assert_eq!(g.state(), (0.0, 0.0));
+    }
+
+    #[test]
+    fn exit_laws_are_eq4_and_eq14() {
+        let p = GlottisParams::fig3();
+        let g = Glottis::new(Model::Seesaw, p, 48_000.0, 1e-3).unwrap();
+        let s = g.observe();
+        assert!((s.x2_m - (-p.r * (1e-3 - p.x0_m))).abs() < 1e-18);
+        let g = Glottis::new(Model::SurfaceWave, p, 48_000.0, 1e-3).unwrap();
+        assert_eq!(g.observe().x2_m, 1e-3);
+    }
+
+    #[test]
+    fn analytic_dudt_matches_a_central_difference() {
+        for model in Model::ALL {
+            let p = if model == Model::Seesaw {
+                GlottisParams::fig3()
+            } else {
+                GlottisParams::table2_wave()
+            };
+            let fs = 1_000_000.0;
+            let mut g = Glottis::new(model, p, fs, 0.7e-3).unwrap();
+            let mut prev = g.tick();
+            let mut cur = g.tick();
+            let mut worst: f64 = 0.0;
+            let mut peak: f64 = 0.0;
+            for _ in 0..20_000 {
+                let next = g.tick();
+                // Skip the jumps of eq. (5)'s leak branch.
+                // Skip the jumps of eq. (5)'s leak branches and of eq. (12)'s switch.
+                let branch =
+                    |s: &GlottalSample| (s.x1_m > -p.x01_m, s.x2_m > -p.x02_m, s.a1_m2 > s.a2_m2);
+                if branch(&prev) == branch(&cur) && branch(&cur) == branch(&next) {
+                    let diff = (next.u_m3_per_s - prev.u_m3_per_s) * fs / 2.0;
+                    worst = worst.max((diff - cur.dudt_m3_per_s2).abs());
+                }
+                peak = peak.max(cur.dudt_m3_per_s2.abs());
+                (prev, cur) = (cur, next);
+            }
+            assert!(peak > 0.0);
+            assert!(worst < 1e-3 * peak, "{model}: {worst} vs peak {peak}");
+        }
+    }
+
+    #[test]
+    fn bad_configuration_is_an_error() {
+        let p = GlottisParams::fig3();
+        assert!(Glottis::new(Model::Seesaw, p, f64::NAN, 0.0).is_err());
+        assert!(Glottis::new(Model::Seesaw, p, 10.0, 0.0).is_err());
+        assert!(Glottis::new(Model::Seesaw, p, 48e3, 1.0).is_err());
+        let mut bad = p;
+        bad.ps_pa = -1.0;
+        assert!(Glottis::new(Model::Seesaw, bad, 48e3, 0.0).is_err());
+    }
+}
