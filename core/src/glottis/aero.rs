@@ -10,6 +10,20 @@
 
 use super::GlottisParams;
 
+/// What happens to an opening once its fold edge passes the midline (eq. 5's second
+/// branch).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub enum Contact {
+    /// Eq. (5) as printed: the area returns to the leak `2L·X0i`. Reproduces the paper;
+    /// the flow jumps at every contact.
+    #[default]
+    Paper,
+    /// The area stays 0 while the folds touch: the flow is continuous, with a corner at
+    /// closure and reopening (the usual contact law of one- and two-mass models, e.g.
+    /// Ishizaka & Flanagan 1972). The instrument's setting.
+    Sealed,
+}
+
 /// Per-parameter-set constants of eqs. (5), (12) and (13), computed once whenever a
 /// parameter changes so that the per-sample path only multiplies and adds.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -20,6 +34,10 @@ pub(crate) struct Aero {
     pub x01_m: f64,
     /// X02, m.
     pub x02_m: f64,
+    /// Entry area while in contact: `2L·X01` (paper) or 0 (sealed), m².
+    pub a1_contact_m2: f64,
+    /// Exit area while in contact: `2L·X02` (paper) or 0 (sealed), m².
+    pub a2_contact_m2: f64,
     /// S_M·Ps/kt, N: the force of eq. (12) for a fully convergent glottis (A2/A1 → 0).
     pub force_n: f64,
     /// sqrt(2·Ps/(kt·ρ)), m/s: the particle velocity of eq. (13).
@@ -27,11 +45,17 @@ pub(crate) struct Aero {
 }
 
 impl Aero {
-    pub(crate) fn new(p: &GlottisParams) -> Self {
+    pub(crate) fn new(p: &GlottisParams, contact: Contact) -> Self {
+        let leak = match contact {
+            Contact::Paper => 1.0,
+            Contact::Sealed => 0.0,
+        };
         Self {
             two_l_m: 2.0 * p.l_m,
             x01_m: p.x01_m,
             x02_m: p.x02_m,
+            a1_contact_m2: leak * 2.0 * p.l_m * p.x01_m,
+            a2_contact_m2: leak * 2.0 * p.l_m * p.x02_m,
             force_n: p.sm_m2 * p.ps_pa / p.kt,
             flow_velocity_m_per_s: (2.0 * p.ps_pa / (p.kt * p.rho_kg_per_m3)).sqrt(),
         }
@@ -40,13 +64,13 @@ impl Aero {
     /// Eq. (5)₁: the entry area A1 for an entry displacement X1, m².
     #[inline(always)]
     pub(crate) fn entry_area_m2(&self, x1_m: f64) -> f64 {
-        opening_area(self.two_l_m, self.x01_m, x1_m)
+        opening_area(self.two_l_m, self.x01_m, self.a1_contact_m2, x1_m)
     }
 
     /// Eq. (5)₂: the exit area A2 for an exit displacement X2, m².
     #[inline(always)]
     pub(crate) fn exit_area_m2(&self, x2_m: f64) -> f64 {
-        opening_area(self.two_l_m, self.x02_m, x2_m)
+        opening_area(self.two_l_m, self.x02_m, self.a2_contact_m2, x2_m)
     }
 
     /// dA2/dX2: 2L while the exit is open, 0 on the leak branch of eq. (5)₂, m.
@@ -68,10 +92,11 @@ impl Aero {
     }
 }
 
-/// Eq. (5): `2L(X0i + Xi)` if `Xi > −X0i`, else the leak `2L·X0i`.
+/// Eq. (5): `2L(X0i + Xi)` if `Xi > −X0i`, else the contact area (the leak `2L·X0i` of
+/// the paper, or 0 when sealed).
 #[inline(always)]
-fn opening_area(two_l_m: f64, rest_m: f64, x_m: f64) -> f64 {
-    if x_m > -rest_m { two_l_m * (rest_m + x_m) } else { two_l_m * rest_m }
+fn opening_area(two_l_m: f64, rest_m: f64, contact_m2: f64, x_m: f64) -> f64 {
+    if x_m > -rest_m { two_l_m * (rest_m + x_m) } else { contact_m2 }
 }
 
 #[cfg(test)]
@@ -80,18 +105,21 @@ mod tests {
 
     #[test]
     fn areas_follow_eq5_including_the_leak_branch() {
-        let a = Aero::new(&GlottisParams::fig3());
+        let a = Aero::new(&GlottisParams::fig3(), Contact::Paper);
         let leak = 2.0 * 0.014 * 5e-6;
         assert!((a.exit_area_m2(0.0) - leak).abs() < 1e-20);
         assert!((a.exit_area_m2(1e-3) - 2.0 * 0.014 * (5e-6 + 1e-3)).abs() < 1e-18);
         assert!(a.exit_area_m2(-4.99e-6) < 1e-9);
         assert_eq!(a.exit_area_m2(-1e-3), leak);
         assert_eq!(a.exit_area_slope_m(-1e-3), 0.0);
+        let sealed = Aero::new(&GlottisParams::fig3(), Contact::Sealed);
+        assert_eq!(sealed.exit_area_m2(-1e-3), 0.0);
+        assert_eq!(sealed.exit_area_m2(1e-3), a.exit_area_m2(1e-3));
     }
 
     #[test]
     fn force_is_zero_for_a_divergent_glottis() {
-        let a = Aero::new(&GlottisParams::fig3());
+        let a = Aero::new(&GlottisParams::fig3(), Contact::Paper);
         assert_eq!(a.force_n(1e-6, 2e-6), 0.0);
         let f = a.force_n(2e-6, 1e-6);
         assert!((f - 4.2e-5 * 300.0 / 1.1 * 0.5).abs() < 1e-15);
@@ -99,7 +127,7 @@ mod tests {
 
     #[test]
     fn flow_matches_eq13() {
-        let a = Aero::new(&GlottisParams::fig3());
+        let a = Aero::new(&GlottisParams::fig3(), Contact::Paper);
         let v = (2.0 * 300.0 / (1.1 * 1.15_f64)).sqrt();
         assert!((a.flow_m3_per_s(1.4e-7) - v * 1.4e-7).abs() < 1e-18);
     }

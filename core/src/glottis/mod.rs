@@ -15,6 +15,7 @@ pub use params::{
 };
 
 use aero::Aero;
+pub use aero::Contact;
 use core::fmt;
 
 /// Initial entry displacement X1 that makes the paper's cases oscillate, m.
@@ -132,7 +133,9 @@ fn check_start(x1_m: f64) -> Result<(), ConfigError> {
 pub struct Glottis {
     model: Model,
     params: GlottisParams,
+    contact: Contact,
     aero: Aero,
+    drive_per_s: f64,
     dt_s: f64,
     x1_start_m: f64,
     x1_m: f64,
@@ -153,7 +156,9 @@ impl Glottis {
         Ok(Self {
             model,
             params,
-            aero: Aero::new(&params),
+            contact: Contact::Paper,
+            aero: Aero::new(&params, Contact::Paper),
+            drive_per_s: 0.0,
             dt_s: 1.0 / fs_hz,
             x1_start_m,
             x1_m: x1_start_m,
@@ -171,6 +176,25 @@ impl Glottis {
         self.model = model;
     }
 
+    /// The contact law in use ([`Contact::Paper`] unless set).
+    pub const fn contact(&self) -> Contact {
+        self.contact
+    }
+
+    /// Chooses the contact law of eq. (5)'s second branch.
+    pub fn set_contact(&mut self, contact: Contact) {
+        self.contact = contact;
+        self.aero = Aero::new(&self.params, contact);
+    }
+
+    /// Adds a velocity-proportional force `M·γ·Ẋ1` to eq. (1): negative damping that
+    /// feeds energy into the oscillation when γ > 0 and takes it out when γ < 0, 1/s.
+    /// 0 (the default) runs the paper's equations. The playable voice regulates γ to
+    /// start and sustain the seesaw model, which has no energy source of its own.
+    pub fn set_drive(&mut self, gamma_per_s: f64) {
+        self.drive_per_s = gamma_per_s;
+    }
+
     /// The parameters in use.
     pub const fn params(&self) -> &GlottisParams {
         &self.params
@@ -179,7 +203,7 @@ impl Glottis {
     /// Sets one parameter (checked; unchanged on error). Never allocates.
     pub fn set_param(&mut self, id: ParamId, value: f64) -> Result<(), ParamError> {
         self.params.set(id, value)?;
-        self.aero = Aero::new(&self.params);
+        self.aero = Aero::new(&self.params, self.contact);
         Ok(())
     }
 
@@ -187,7 +211,7 @@ impl Glottis {
     pub fn set_params(&mut self, params: GlottisParams) -> Result<(), ParamError> {
         params.validate()?;
         self.params = params;
-        self.aero = Aero::new(&params);
+        self.aero = Aero::new(&params, self.contact);
         Ok(())
     }
 
@@ -239,12 +263,21 @@ impl Glottis {
             self.aero.force_n(self.aero.entry_area_m2(x1_m), self.aero.exit_area_m2(x2_m));
         let p = &self.params;
         (force_n - p.b_n_s_per_m * v_m_per_s - p.k_n_per_m * x1_m) / p.m_kg
+            + self.drive_per_s * v_m_per_s
     }
 
     /// Advances one sample with classic RK4 and returns the new state.
     #[inline]
     pub fn tick(&mut self) -> GlottalSample {
-        let h = self.dt_s;
+        self.advance(self.dt_s)
+    }
+
+    /// Advances the model's own time by `h_s` (one classic RK4 step) and returns the new
+    /// state. A voice that plays notes steps by a scaled time to transpose the whole
+    /// oscillation (see `voice::source`).
+    #[inline]
+    pub fn advance(&mut self, h_s: f64) -> GlottalSample {
+        let h = h_s;
         let (x, v) = (self.x1_m, self.v_m_per_s);
         let a1 = self.acceleration(x, v);
         let (x2, v2) = (x + 0.5 * h * v, v + 0.5 * h * a1);

@@ -1,0 +1,169 @@
+//! The `fulcrum` command-line contract: outputs, their formats, and errors that are one
+//! line, exit status 2 and leave no file behind.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn fulcrum(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_fulcrum")).args(args).output().expect("runs")
+}
+
+/// A fresh, empty directory for one test.
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("fulcrum-cli-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn entries(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    names
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+#[test]
+fn render_writes_the_trace_and_the_wav() {
+    let dir = scratch("ok");
+    let (csv, wav) = (dir.join("t.csv"), dir.join("a.wav"));
+    let out = fulcrum(&[
+        "render",
+        "--fs",
+        "22050",
+        "--duration",
+        "0.1",
+        "--trace",
+        s(&csv),
+        "--wav",
+        s(&wav),
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("t,x1,x2,a1,a2,u,dudt"));
+    let rows: Vec<Vec<f64>> =
+        lines.map(|l| l.split(',').map(|v| v.parse().unwrap()).collect()).collect();
+    assert_eq!(rows.len(), 2205);
+    assert!((rows[0][0] - 1.0 / 22_050.0).abs() < 1e-12);
+    for r in &rows {
+        assert_eq!(r.len(), 7);
+        assert!(r.iter().all(|v| v.is_finite()));
+        // Metres, square metres, cubic metres per second: a millimetre-sized glottis.
+        assert!(r[1].abs() < 2e-3 && r[2].abs() < 2e-3);
+        assert!(r[3] > 0.0 && r[3] < 1e-4 && r[4] > 0.0 && r[4] < 1e-4);
+        assert!(r[5] > 0.0 && r[5] < 2e-3);
+    }
+
+    let mut reader = hound::WavReader::open(&wav).unwrap();
+    let spec = reader.spec();
+    assert_eq!((spec.channels, spec.sample_rate), (1, 22_050));
+    let samples: Vec<f32> = reader.samples::<f32>().map(Result::unwrap).collect();
+    assert_eq!(samples.len(), 2205);
+    let peak = samples.iter().fold(0.0f32, |m, v| m.max(v.abs()));
+    assert!(samples.iter().all(|v| v.is_finite()));
+    assert!(peak > 0.05 && peak < 2.0, "peak {peak}");
+    assert_eq!(entries(&dir), ["a.wav", "t.csv"], "no temporary file is left");
+}
+
+#[test]
+fn parameters_reach_the_model() {
+    let dir = scratch("param");
+    let csv = dir.join("t.csv");
+    let base = ["render", "--duration", "0.05", "--trace", s(&csv)];
+    let peak_u = |extra: &[&str]| {
+        let out = fulcrum(&[&base[..], extra].concat());
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let text = std::fs::read_to_string(&csv).unwrap();
+        text.lines()
+            .skip(1)
+            .map(|l| l.split(',').nth(5).unwrap().parse::<f64>().unwrap())
+            .fold(0.0, f64::max)
+    };
+    let r1 = peak_u(&[]);
+    let r2 = peak_u(&["--param", "r=2"]);
+    assert!(r2 > 1.8 * r1, "r=2 doubles the exit swing and the flow: {r1} → {r2}");
+    let wave = peak_u(&["--model", "wave", "--param", "b=0.0065", "--x1-start", "1e-5"]);
+    assert!(wave > 0.0 && wave != r1);
+}
+
+/// Runs `fulcrum` with bad arguments and checks the error contract.
+fn assert_rejected(args: &[&str], mentions: &str) {
+    let dir = scratch("bad");
+    let wav = dir.join("a.wav");
+    let csv = dir.join("t.csv");
+    let args: Vec<&str> = args
+        .iter()
+        .map(|a| match *a {
+            "WAV" => s(&wav),
+            "CSV" => s(&csv),
+            other => other,
+        })
+        .collect();
+    let out = fulcrum(&args);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+    assert_eq!(stderr.lines().count(), 1, "{args:?}: one line, got {stderr:?}");
+    assert!(stderr.starts_with("fulcrum: "), "{stderr}");
+    assert!(stderr.contains(mentions), "{args:?}: {stderr:?} should name `{mentions}`");
+    assert!(entries(&dir).is_empty(), "{args:?} left {:?}", entries(&dir));
+}
+
+#[test]
+fn bad_input_is_one_line_exit_2_and_no_file() {
+    assert_rejected(&["sing", "--wav", "WAV"], "sing");
+    assert_rejected(&["render", "--bogus", "--wav", "WAV"], "--bogus");
+    assert_rejected(&["render", "--param", "q=1", "--wav", "WAV"], "q");
+    assert_rejected(&["render", "--param", "k", "--wav", "WAV"], "NAME=VALUE");
+    assert_rejected(&["render", "--param", "k=stiff", "--wav", "WAV"], "stiff");
+    assert_rejected(&["render", "--param", "k=inf", "--wav", "WAV"], "finite");
+    assert_rejected(&["render", "--param", "ps=NaN", "--wav", "WAV"], "finite");
+    assert_rejected(&["render", "--param", "k=-80", "--wav", "WAV", "--trace", "CSV"], "k");
+    assert_rejected(&["render", "--param", "x01=0", "--wav", "WAV"], "x01");
+    assert_rejected(&["render", "--model", "twomass", "--wav", "WAV"], "twomass");
+    assert_rejected(&["render", "--fs", "0", "--wav", "WAV"], "sample rate");
+    assert_rejected(&["render", "--fs", "44100.5", "--wav", "WAV"], "whole number");
+    assert_rejected(&["render", "--duration", "-1", "--wav", "WAV"], "duration");
+    assert_rejected(&["render", "--duration", "x", "--wav", "WAV"], "x");
+    assert_rejected(&["render", "--x1-start", "1", "--wav", "WAV"], "X1");
+}
+
+#[test]
+fn an_unwritable_output_fails_cleanly_and_leaves_the_other_output_unwritten() {
+    let dir = scratch("unwritable");
+    let csv = dir.join("t.csv");
+    let missing = dir.join("no-such-dir").join("a.wav");
+    let out = fulcrum(&["render", "--duration", "0.01", "--trace", s(&csv), "--wav", s(&missing)]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert_eq!(stderr.lines().count(), 1);
+    assert!(stderr.contains("a.wav"), "{stderr}");
+    assert!(entries(&dir).is_empty(), "left {:?}", entries(&dir));
+}
+
+#[test]
+fn a_failed_render_leaves_an_existing_file_untouched() {
+    let dir = scratch("existing");
+    let wav = dir.join("a.wav");
+    std::fs::write(&wav, b"keep me").unwrap();
+    let out = fulcrum(&["render", "--param", "k=0", "--wav", s(&wav)]);
+    assert_eq!(out.status.code(), Some(2));
+    assert_eq!(std::fs::read(&wav).unwrap(), b"keep me");
+}
+
+#[test]
+fn help_succeeds() {
+    let out = fulcrum(&["render", "--help"]);
+    assert!(out.status.success());
+    let text = String::from_utf8_lossy(&out.stdout);
+    for flag in ["--model", "--fs", "--duration", "--param", "--x1-start", "--trace", "--wav"] {
+        assert!(text.contains(flag), "help lists {flag}");
+    }
+}
