@@ -3,6 +3,7 @@
 //! use them to check the paper's claims on rendered data.
 
 use crate::GlottalSample;
+use crate::formant_measure::fft;
 
 /// Mean of a signal (0 for an empty one).
 pub fn mean(x: &[f64]) -> f64 {
@@ -164,6 +165,108 @@ pub fn cycle_metrics(samples: &[GlottalSample], fs_hz: f64, x02_m: f64) -> Optio
     })
 }
 
+/// Squared difference of `x` with itself shifted by `lag`, per overlapping sample.
+fn difference(x: &[f64], lag: usize) -> f64 {
+    let n = x.len() - lag;
+    x[..n].iter().zip(&x[lag..]).map(|(a, b)| (a - b) * (a - b)).sum::<f64>() / n as f64
+}
+
+/// The minimum of a sampled function near `i`, refined by a parabola through `i − 1`,
+/// `i` and `i + 1`.
+fn parabolic_min(f: impl Fn(usize) -> f64, i: usize) -> f64 {
+    let (a, b, c) = (f(i - 1), f(i), f(i + 1));
+    let den = a - 2.0 * b + c;
+    if den > 0.0 { i as f64 + 0.5 * (a - c) / den } else { i as f64 }
+}
+
+/// Fundamental frequency of a periodic signal between `f_min_hz` and `f_max_hz`, Hz, to a
+/// small fraction of a cent.
+///
+/// The period is found as the first deep minimum of the cumulative-mean-normalised
+/// difference function (de Cheveigné & Kawahara 2002, "YIN") that is nearly as deep as
+/// the deepest (so that a strong second harmonic does not halve the period), then refined
+/// over 2, 4, 8, … whole periods, up to as many as half the signal holds: the minimum of
+/// the difference function near m periods, located by a parabola, divided by m. `None`
+/// if the signal is too short or has no periodicity in the range.
+pub fn pitch_hz(x: &[f64], fs_hz: f64, f_min_hz: f64, f_max_hz: f64) -> Option<f64> {
+    let lag_min = ((fs_hz / f_max_hz).floor() as usize).max(2);
+    let lag_max = (fs_hz / f_min_hz).ceil() as usize;
+    if x.len() < 4 * lag_max || lag_min + 2 >= lag_max {
+        return None;
+    }
+    let window = &x[..x.len() / 2 + lag_max];
+    let d: Vec<f64> = (0..=lag_max + 1).map(|lag| difference(window, lag)).collect();
+    let mut running = 0.0;
+    let normalised: Vec<f64> = d
+        .iter()
+        .enumerate()
+        .map(|(lag, &v)| {
+            running += v;
+            if lag == 0 || running == 0.0 { 1.0 } else { v * lag as f64 / running }
+        })
+        .collect();
+    let is_min =
+        |i: usize| normalised[i] <= normalised[i - 1] && normalised[i] <= normalised[i + 1];
+    let candidates = lag_min.max(1)..=lag_max;
+    // The first dip nearly as deep as the deepest: not a harmonic's shallower one.
+    let deepest = candidates.clone().map(|i| normalised[i]).fold(f64::INFINITY, f64::min);
+    if deepest > 0.5 {
+        return None;
+    }
+    let lag =
+        candidates.into_iter().find(|&i| normalised[i] <= 2.0 * deepest + 0.01 && is_min(i))?;
+    // Refine over 2, 4, 8, … periods, each estimate placing the next search.
+    let mut period = parabolic_min(|i| d[i], lag);
+    let most = ((x.len() / 2) as f64 / period).floor().max(1.0) as usize;
+    let mut m = 2;
+    while m <= most {
+        let around = (m as f64 * period).round() as usize;
+        let best = (around.saturating_sub(2).max(1)..=around + 2)
+            .min_by(|&a, &b| difference(x, a).total_cmp(&difference(x, b)))?;
+        period = parabolic_min(|i| difference(x, i), best) / m as f64;
+        m *= 2;
+    }
+    Some(fs_hz / period)
+}
+
+/// Power spectrum of the first power-of-two stretch of `x`, Blackman-Harris windowed
+/// (4 terms, sidelobes −92 dB; Harris 1978): power per bin for bins 0..n/2, and the bin
+/// width in Hz.
+pub fn power_spectrum(x: &[f64], fs_hz: f64) -> (Vec<f64>, f64) {
+    let n = if x.len().is_power_of_two() { x.len() } else { x.len().next_power_of_two() / 2 };
+    let w = |i: usize| {
+        let t = 2.0 * core::f64::consts::PI * i as f64 / n as f64;
+        0.35875 - 0.48829 * t.cos() + 0.14128 * (2.0 * t).cos() - 0.01168 * (3.0 * t).cos()
+    };
+    let mut re: Vec<f64> = x[..n].iter().enumerate().map(|(i, v)| v * w(i)).collect();
+    let mut im = vec![0.0; n];
+    fft(&mut re, &mut im);
+    let power = (0..n / 2).map(|k| re[k] * re[k] + im[k] * im[k]).collect();
+    (power, fs_hz / n as f64)
+}
+
+/// Energy away from the harmonics of `f0_hz` relative to the energy at them, dB, within
+/// `lo_hz`–`hi_hz`: what aliasing (and any other inharmonic content) adds to a periodic
+/// tone. A bin belongs to a harmonic when it lies within 6 bins of a multiple of f0 (the
+/// main lobe of the Blackman-Harris window is ±4 bins wide).
+pub fn inharmonic_db(x: &[f64], fs_hz: f64, f0_hz: f64, lo_hz: f64, hi_hz: f64) -> f64 {
+    let (power, bin_hz) = power_spectrum(x, fs_hz);
+    let (mut harmonic, mut other) = (0.0, 0.0);
+    for (k, p) in power.iter().enumerate() {
+        let f = k as f64 * bin_hz;
+        if f < lo_hz || f > hi_hz {
+            continue;
+        }
+        let nearest = (f / f0_hz).round() * f0_hz;
+        if nearest > 0.0 && (f - nearest).abs() <= 6.0 * bin_hz {
+            harmonic += p;
+        } else {
+            other += p;
+        }
+    }
+    10.0 * (other / harmonic).log10()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -176,6 +279,47 @@ mod tests {
     fn f0_of_a_sine_is_precise() {
         let f = f0_hz(&sine(110.3, 22_050.0, 22_050), 22_050.0).unwrap();
         assert!((f - 110.3).abs() < 1e-4, "{f}");
+    }
+
+    #[test]
+    fn pitch_of_a_rich_periodic_signal_is_precise() {
+        let fs = 48_000.0;
+        for f in [65.4, 130.81, 261.63, 1046.5] {
+            let x: Vec<f64> = (0..24_000)
+                .map(|i| {
+                    let t = i as f64 / fs;
+                    (1..8)
+                        .map(|k| {
+                            (2.0 * core::f64::consts::PI * f * k as f64 * t + k as f64).sin()
+                                / k as f64
+                        })
+                        .sum()
+                })
+                .collect();
+            let p = pitch_hz(&x, fs, 50.0, 1500.0).unwrap();
+            let cents = 1200.0 * (p / f).log2();
+            assert!(cents.abs() < 0.05, "{f} Hz measured as {p} ({cents} cents)");
+        }
+    }
+
+    #[test]
+    fn a_harmonic_tone_has_no_inharmonic_energy_and_a_stray_tone_shows() {
+        let fs = 44_100.0;
+        let tone = |i: usize, stray: f64| {
+            let t = i as f64 / fs;
+            let w = 2.0 * core::f64::consts::PI * 880.0 * t;
+            w.sin()
+                + 0.3 * (3.0 * w).sin()
+                + stray * (2.0 * core::f64::consts::PI * 1234.5 * t).sin()
+        };
+        let clean: Vec<f64> = (0..65_536).map(|i| tone(i, 0.0)).collect();
+        let dirty: Vec<f64> = (0..65_536).map(|i| tone(i, 0.01)).collect();
+        // The window's sidelobes (−92 dB) set the floor of the measurement.
+        let c = inharmonic_db(&clean, fs, 880.0, 50.0, 20_000.0);
+        assert!(c < -88.0, "{c}");
+        let d = inharmonic_db(&dirty, fs, 880.0, 50.0, 20_000.0);
+        // Stray power 0.5e-4 against 0.5·(1 + 0.09): −40.4 dB.
+        assert!((d + 40.4).abs() < 0.5, "{d}");
     }
 
     #[test]

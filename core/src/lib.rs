@@ -5,8 +5,16 @@
 //! units, with the unit in the name where it is not obvious.
 
 pub mod analysis;
+pub mod dsp;
+pub mod engine;
+pub mod formant_measure;
 pub mod glottis;
 pub mod paper;
 pub mod simulate;
+pub mod tract;
+pub mod voice;
+pub mod vowel;
 
 pub use glottis::{GlottalSample, Glottis, GlottisParams, Model, ParamId};
+pub use tract::{Tract, TractKind, TractParams};
+pub use vowel::Vowel;

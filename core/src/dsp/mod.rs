@@ -1,0 +1,9 @@
+//! Small signal-processing parts shared by the source, the tracts and the voice.
+
+mod decimate;
+mod noise;
+mod smooth;
+
+pub use decimate::Decimator;
+pub use noise::Noise;
+pub use smooth::{OnePole, smoothing_coefficient};

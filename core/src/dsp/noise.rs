@@ -1,0 +1,51 @@
+//! A small, fast, seedable noise source for the audio path (xorshift64*, Vigna 2016):
+//! deterministic, so renders repeat exactly, and free of allocation and locks.
+
+/// Uniform and approximately Gaussian noise.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Noise {
+    state: u64,
+}
+
+impl Noise {
+    /// A generator from `seed` (any value; 0 is remapped).
+    pub const fn new(seed: u64) -> Self {
+        Self { state: if seed == 0 { 0x9E37_79B9_7F4A_7C15 } else { seed } }
+    }
+
+    /// Uniform in [−1, 1).
+    #[inline]
+    pub fn uniform(&mut self) -> f64 {
+        self.state ^= self.state >> 12;
+        self.state ^= self.state << 25;
+        self.state ^= self.state >> 27;
+        let bits = self.state.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11;
+        (bits as f64) * (2.0 / (1u64 << 53) as f64) - 1.0
+    }
+
+    /// Zero mean, unit variance, approximately Gaussian (sum of four uniforms).
+    #[inline]
+    pub fn gaussian(&mut self) -> f64 {
+        // Each uniform on [−1, 1) has variance 1/3; four of them, 4/3.
+        (self.uniform() + self.uniform() + self.uniform() + self.uniform())
+            * 0.866_025_403_784_438_6
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn uniform_noise_has_the_right_range_and_moments() {
+        let mut n = Noise::new(1);
+        let xs: Vec<f64> = (0..100_000).map(|_| n.uniform()).collect();
+        assert!(xs.iter().all(|x| (-1.0..1.0).contains(x)));
+        let mean = xs.iter().sum::<f64>() / xs.len() as f64;
+        let var = xs.iter().map(|x| x * x).sum::<f64>() / xs.len() as f64;
+        assert!(mean.abs() < 0.01 && (var - 1.0 / 3.0).abs() < 0.01, "{mean} {var}");
+        let g: Vec<f64> = (0..100_000).map(|_| n.gaussian()).collect();
+        let gv = g.iter().map(|x| x * x).sum::<f64>() / g.len() as f64;
+        assert!((gv - 1.0).abs() < 0.02, "{gv}");
+    }
+}

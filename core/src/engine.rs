@@ -1,0 +1,379 @@
+//! The engine the plugin, the standalone and the offline renderer all run: voices
+//! allocated once, note events, smoothed live controls, one mono output.
+//!
+//! Every call but [`Engine::new`] is allocation-free, lock-free and cannot panic, so the
+//! whole engine may run in an audio callback. Events take effect between two samples: a
+//! host splits its block at each event's offset and calls [`Engine::process`] on the
+//! pieces, which makes the output independent of the block size.
+
+use crate::dsp::OnePole;
+use crate::glottis::{GlottisParams, ParamId};
+use crate::tract::TRACT_LENGTH_RANGE_CM;
+use crate::voice::{
+    MAX_VOICES, OUTPUT_FULL_SCALE_PA, Patch, Stage, Voice, VoiceControls, VoiceError, VoiceMode,
+};
+
+/// Time constant of the smoothing of every continuous control, s: long enough that a
+/// jump on one sample is a glide with no zipper noise, short enough to feel immediate.
+pub const CONTROL_SMOOTHING_S: f64 = 0.01;
+
+/// Extra vibrato depth at full modulation wheel, cents.
+pub const MOD_WHEEL_DEPTH_CENTS: f64 = 50.0;
+
+/// Keys remembered for mono and legato (last-note priority).
+const NOTE_STACK: usize = 16;
+
+/// An event for the engine. Values are normalised as MIDI leaves them.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Event {
+    /// A key goes down; velocity 0–1 (a velocity of 0 is a note-off, as in MIDI).
+    NoteOn {
+        /// MIDI key, 0–127.
+        key: u8,
+        /// 0–1.
+        velocity: f64,
+    },
+    /// A key comes up.
+    NoteOff {
+        /// MIDI key, 0–127.
+        key: u8,
+    },
+    /// Pitch bend, −1 to 1 (scaled by the patch's bend range).
+    PitchBend(f64),
+    /// Modulation wheel, 0–1: adds vibrato depth.
+    ModWheel(f64),
+    /// Sustain pedal: while down, released keys keep sounding.
+    Sustain(bool),
+    /// Releases every note.
+    AllNotesOff,
+    /// Silences every voice at once.
+    AllSoundOff,
+}
+
+/// Smoothed copies of the continuous controls.
+#[derive(Clone, Debug)]
+struct Smoothed {
+    glottis: [OnePole; ParamId::ALL.len()],
+    morph: OnePole,
+    tract_length_cm: OnePole,
+    breathiness: OnePole,
+    gain: OnePole,
+    bend: OnePole,
+    mod_wheel: OnePole,
+}
+
+impl Smoothed {
+    fn new(patch: &Patch, fs_hz: f64) -> Self {
+        let pole = |v: f64| OnePole::new(v, CONTROL_SMOOTHING_S, fs_hz);
+        Self {
+            glottis: ParamId::ALL.map(|id| pole(patch.glottis.get(id))),
+            morph: pole(patch.morph),
+            tract_length_cm: pole(patch.tract_length_cm),
+            breathiness: pole(patch.breathiness),
+            gain: pole(db_to_gain(patch.gain_db)),
+            bend: pole(0.0),
+            mod_wheel: pole(0.0),
+        }
+    }
+}
+
+/// A polyphonic Fulcrum.
+#[derive(Clone, Debug)]
+pub struct Engine {
+    fs_hz: f64,
+    patch: Patch,
+    voices: Vec<Voice>,
+    smoothed: Smoothed,
+    bend: f64,
+    mod_wheel: f64,
+    sustain: bool,
+    /// Keys released while the pedal was down.
+    sustained: [bool; 128],
+    /// Keys held down, oldest first (mono and legato).
+    stack: [u8; NOTE_STACK],
+    stack_len: usize,
+    age: u64,
+    last_morph: f64,
+    last_length_cm: f64,
+}
+
+impl Engine {
+    /// An engine at `fs_hz` with [`MAX_VOICES`] voices built, `patch.voices` of them
+    /// playable. Allocates everything it will ever use.
+    pub fn new(patch: Patch, fs_hz: f64) -> Result<Self, VoiceError> {
+        let patch = sanitize(patch, &Patch::default());
+        let voices = (0..MAX_VOICES)
+            .map(|i| Voice::new(&patch, fs_hz, 0x5EED_0000 + i as u64))
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(Self {
+            fs_hz,
+            smoothed: Smoothed::new(&patch, fs_hz),
+            patch,
+            voices,
+            bend: 0.0,
+            mod_wheel: 0.0,
+            sustain: false,
+            sustained: [false; 128],
+            stack: [0; NOTE_STACK],
+            stack_len: 0,
+            age: 0,
+            last_morph: patch.morph,
+            last_length_cm: patch.tract_length_cm,
+        })
+    }
+
+    /// The sample rate, Hz.
+    pub const fn sample_rate_hz(&self) -> f64 {
+        self.fs_hz
+    }
+
+    /// The patch in use (after sanitising).
+    pub const fn patch(&self) -> &Patch {
+        &self.patch
+    }
+
+    /// The voices (for inspection).
+    pub fn voices(&self) -> &[Voice] {
+        &self.voices
+    }
+
+    /// Number of voices sounding (not idle).
+    pub fn active_voices(&self) -> usize {
+        self.voices.iter().filter(|v| v.stage() != Stage::Idle).count()
+    }
+
+    /// Replaces the patch. Continuous values glide over [`CONTROL_SMOOTHING_S`]; model and
+    /// tract changes crossfade; values out of range or not finite are replaced by the
+    /// last good ones. Never allocates.
+    pub fn set_patch(&mut self, patch: &Patch) {
+        self.patch = sanitize(*patch, &self.patch);
+        for v in &mut self.voices {
+            v.apply(&self.patch);
+        }
+        if self.patch.voices < MAX_VOICES {
+            for v in &mut self.voices[self.patch.voices..] {
+                v.note_off();
+            }
+        }
+    }
+
+    /// Applies one event.
+    pub fn handle(&mut self, event: Event) {
+        match event {
+            Event::NoteOn { key, velocity } if velocity > 0.0 => self.note_on(key & 0x7F, velocity),
+            Event::NoteOn { key, .. } | Event::NoteOff { key } => self.note_off(key & 0x7F),
+            Event::PitchBend(b) if b.is_finite() => self.bend = b.clamp(-1.0, 1.0),
+            Event::ModWheel(m) if m.is_finite() => self.mod_wheel = m.clamp(0.0, 1.0),
+            Event::PitchBend(_) | Event::ModWheel(_) => {}
+            Event::Sustain(down) => {
+                self.sustain = down;
+                if !down {
+                    self.release_sustained();
+                }
+            }
+            Event::AllNotesOff => {
+                self.stack_len = 0;
+                self.sustained = [false; 128];
+                self.voices.iter_mut().for_each(Voice::note_off);
+            }
+            Event::AllSoundOff => {
+                self.stack_len = 0;
+                self.sustained = [false; 128];
+                self.voices.iter_mut().for_each(Voice::kill);
+            }
+        }
+    }
+
+    fn single_voice(&self) -> bool {
+        self.patch.mode != VoiceMode::Poly
+    }
+
+    fn note_on(&mut self, key: u8, velocity: f64) {
+        self.age += 1;
+        self.sustained[usize::from(key)] = false;
+        if self.single_voice() {
+            let legato = self.patch.mode == VoiceMode::Legato && self.stack_len > 0;
+            self.push_key(key);
+            let patch = self.patch;
+            self.voices[0].note_on(key, velocity, &patch, self.age, legato);
+            return;
+        }
+        let index = self.pick_voice(key);
+        let patch = self.patch;
+        self.voices[index].note_on(key, velocity, &patch, self.age, false);
+    }
+
+    fn note_off(&mut self, key: u8) {
+        if self.single_voice() {
+            self.remove_key(key);
+            if self.voices[0].key() == Some(key) {
+                if self.stack_len > 0 {
+                    // Back to the previous held key, gliding in legato.
+                    let previous = self.stack[self.stack_len - 1];
+                    let patch = self.patch;
+                    let glide = patch.mode == VoiceMode::Legato;
+                    self.age += 1;
+                    self.voices[0].note_on(previous, 1.0, &patch, self.age, glide);
+                } else if self.sustain {
+                    self.sustained[usize::from(key)] = true;
+                } else {
+                    self.voices[0].note_off();
+                }
+            }
+            return;
+        }
+        if self.sustain {
+            self.sustained[usize::from(key)] = true;
+            return;
+        }
+        for v in self.voices.iter_mut().filter(|v| v.key() == Some(key)) {
+            if matches!(v.stage(), Stage::Attack | Stage::Sustain) {
+                v.note_off();
+            }
+        }
+    }
+
+    fn release_sustained(&mut self) {
+        for key in 0..128u8 {
+            if core::mem::take(&mut self.sustained[usize::from(key)]) {
+                let held = self.stack[..self.stack_len].contains(&key);
+                for v in self.voices.iter_mut().filter(|v| v.key() == Some(key)) {
+                    if !held {
+                        v.note_off();
+                    }
+                }
+            }
+        }
+    }
+
+    /// The voice for a new note: the one already on this key, else a free one, else the
+    /// quietest releasing one, else the oldest.
+    fn pick_voice(&self, key: u8) -> usize {
+        let playable = &self.voices[..self.patch.voices];
+        let by = |pred: &dyn Fn(&Voice) -> bool| {
+            playable.iter().enumerate().filter(|(_, v)| pred(v)).map(|(i, _)| i).next()
+        };
+        if let Some(i) = by(&|v| v.key() == Some(key) && v.stage() != Stage::Idle) {
+            return i;
+        }
+        if let Some(i) = by(&|v| v.stage() == Stage::Idle) {
+            return i;
+        }
+        let releasing = playable
+            .iter()
+            .enumerate()
+            .filter(|(_, v)| v.stage() == Stage::Release)
+            .min_by(|a, b| a.1.level().total_cmp(&b.1.level()))
+            .map(|(i, _)| i);
+        releasing.unwrap_or_else(|| {
+            playable.iter().enumerate().min_by_key(|(_, v)| v.age()).map_or(0, |(i, _)| i)
+        })
+    }
+
+    fn push_key(&mut self, key: u8) {
+        self.remove_key(key);
+        if self.stack_len == NOTE_STACK {
+            self.stack.copy_within(1.., 0);
+            self.stack_len -= 1;
+        }
+        self.stack[self.stack_len] = key;
+        self.stack_len += 1;
+    }
+
+    fn remove_key(&mut self, key: u8) {
+        if let Some(i) = self.stack[..self.stack_len].iter().position(|&k| k == key) {
+            self.stack.copy_within(i + 1..self.stack_len, i);
+            self.stack_len -= 1;
+        }
+    }
+
+    /// One output sample, full scale = [`OUTPUT_FULL_SCALE_PA`] at the listener.
+    #[inline]
+    pub fn tick(&mut self) -> f64 {
+        let s = &mut self.smoothed;
+        let p = &self.patch;
+        let mut glottis = GlottisParams::fig3();
+        for (pole, id) in s.glottis.iter_mut().zip(ParamId::ALL) {
+            // Smoothed between two valid values, a value stays valid.
+            let _ = glottis.set(id, pole.next(p.glottis.get(id)));
+        }
+        let controls = VoiceControls {
+            glottis,
+            bend_semitones: s.bend.next(self.bend) * p.bend_range_semitones,
+            mod_depth_cents: s.mod_wheel.next(self.mod_wheel) * MOD_WHEEL_DEPTH_CENTS,
+            breathiness: s.breathiness.next(p.breathiness),
+        };
+        let morph = s.morph.next(p.morph);
+        let length = s.tract_length_cm.next(p.tract_length_cm);
+        let gain = s.gain.next(db_to_gain(p.gain_db));
+        let morph_moved = (morph - self.last_morph).abs() > 1e-6;
+        let length_moved = (length - self.last_length_cm).abs() > 1e-6;
+        self.last_morph = morph;
+        self.last_length_cm = length;
+
+        let mut out_pa = 0.0;
+        for v in &mut self.voices {
+            if morph_moved {
+                v.set_morph(p.vowel_a, p.vowel_b, morph);
+            }
+            if length_moved {
+                v.set_tract_length_cm(length);
+            }
+            out_pa += v.tick(p, &controls);
+        }
+        gain * out_pa / OUTPUT_FULL_SCALE_PA
+    }
+
+    /// Fills `out` with the next samples. Never allocates, locks or panics.
+    pub fn process(&mut self, out: &mut [f32]) {
+        for o in out {
+            *o = self.tick() as f32;
+        }
+    }
+}
+
+/// `dB` as a linear gain.
+fn db_to_gain(db: f64) -> f64 {
+    (db / 20.0 * core::f64::consts::LN_10).exp()
+}
+
+/// The patch with every value that is out of range or not finite replaced by the one in
+/// `fallback`.
+fn sanitize(mut patch: Patch, fallback: &Patch) -> Patch {
+    for id in ParamId::ALL {
+        if id.spec().check(patch.glottis.get(id)).is_err() {
+            let _ = patch.glottis.set(id, fallback.glottis.get(id));
+        }
+    }
+    let keep = |v: f64, lo: f64, hi: f64, old: f64| {
+        if v.is_finite() && (lo..=hi).contains(&v) { v } else { old }
+    };
+    let f = fallback;
+    patch.tract_length_cm = keep(
+        patch.tract_length_cm,
+        TRACT_LENGTH_RANGE_CM.0,
+        TRACT_LENGTH_RANGE_CM.1,
+        f.tract_length_cm,
+    );
+    patch.morph = keep(patch.morph, 0.0, 1.0, f.morph);
+    patch.breathiness = keep(patch.breathiness, 0.0, 1.0, f.breathiness);
+    patch.vibrato_rate_hz = keep(patch.vibrato_rate_hz, 0.0, 20.0, f.vibrato_rate_hz);
+    patch.vibrato_depth_cents = keep(patch.vibrato_depth_cents, 0.0, 200.0, f.vibrato_depth_cents);
+    patch.vibrato_delay_s = keep(patch.vibrato_delay_s, 0.0, 10.0, f.vibrato_delay_s);
+    patch.jitter = keep(patch.jitter, 0.0, 0.05, f.jitter);
+    patch.shimmer_db = keep(patch.shimmer_db, 0.0, 3.0, f.shimmer_db);
+    patch.attack_s = keep(patch.attack_s, 0.001, 10.0, f.attack_s);
+    patch.release_s = keep(patch.release_s, 0.001, 10.0, f.release_s);
+    patch.velocity_sensitivity = keep(patch.velocity_sensitivity, 0.0, 1.0, f.velocity_sensitivity);
+    patch.bend_range_semitones =
+        keep(patch.bend_range_semitones, 0.0, 24.0, f.bend_range_semitones);
+    patch.glide_s = keep(patch.glide_s, 0.0, 5.0, f.glide_s);
+    patch.gain_db = keep(patch.gain_db, -60.0, 24.0, f.gain_db);
+    if !(1..=MAX_VOICES).contains(&patch.voices) {
+        patch.voices = f.voices.clamp(1, MAX_VOICES);
+    }
+    if !matches!(patch.quality.oversampling, 1 | 2 | 4 | 8) {
+        patch.quality = f.quality;
+    }
+    patch
+}

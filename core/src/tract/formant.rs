@@ -1,0 +1,282 @@
+//! The formant filter: a cascade of resonators at a vowel's formant frequencies, fed by
+//! the glottal flow, followed by lip radiation.
+//!
+//! Each resonator is a state-variable filter discretised with the trapezoidal rule
+//! (topology-preserving transform; Zavalishin 2012, *The Art of VA Filter Design*, ch. 4),
+//! used as a two-pole low-pass: unity gain at DC and a resonance of bandwidth B at F, like
+//! the resonators of a cascade formant synthesiser (Klatt 1980), so the cascade gives the
+//! relative formant levels of an all-pole vowel spectrum by itself. Why this topology:
+//! its two states are the integrator outputs of the analogue filter, so a coefficient
+//! change moves the filter to another analogue filter with the same stored energy; a
+//! direct-form biquad keeps past outputs instead, which no longer fit the new
+//! coefficients and can swell or blow up under fast modulation. The frequency is
+//! pre-warped (`g = tan(πF/fs)`), so the resonance sits at F at every sample rate.
+
+use super::radiation::{Differentiator, Radiation};
+use super::{SMOOTHING_TIME_S, TractError, check_rate, smoothing_coefficient};
+use crate::vowel::FormantTarget;
+
+/// Resonators in the cascade: F1–F3 from the vowel table and two fixed higher ones.
+pub const RESONATORS: usize = 5;
+
+/// F4 and F5, Hz: the fourth and fifth resonances `(2k − 1)·c/(4L)` of a uniform tube of
+/// L = 17.5 cm with c = 350 m/s (Fant 1960), the neutral values above the vowel table;
+/// they shape the spectrum above F3 (the "higher-pole correction" of a cascade).
+pub const DEFAULT_HIGHER_FORMANTS_HZ: [f64; 2] = [3500.0, 4500.0];
+
+/// Formant bandwidth from Hawks & Miller (1995), J. Acoust. Soc. Am. 97(2):1343–1344,
+/// eq. (1): a fifth-order polynomial in the formant frequency `f_hz`, one below and one
+/// from 500 Hz, scaled by `S = 1 + 0.25·(F0 − 132)/88`. Hz.
+pub fn hawks_miller_bandwidth_hz(f_hz: f64, f0_hz: f64) -> f64 {
+    const LOW: [f64; 6] =
+        [165.327516, -6.73636734e-1, 1.80874446e-3, -4.52201682e-6, 7.49514000e-9, -4.70219241e-12];
+    const HIGH: [f64; 6] =
+        [15.8146139, 8.10159009e-2, -9.79728215e-5, 5.28725064e-8, -1.07099364e-11, 7.91528509e-16];
+    let c = if f_hz < 500.0 { &LOW } else { &HIGH };
+    let poly = c.iter().rev().fold(0.0, |acc, &ci| acc * f_hz + ci);
+    (1.0 + 0.25 * (f0_hz - 132.0) / 88.0) * poly
+}
+
+/// The reference F0 of the Hawks & Miller formula, Hz (scale factor 1); the vowel table's
+/// bandwidths are evaluated there.
+pub const HAWKS_MILLER_REFERENCE_F0_HZ: f64 = 132.0;
+
+/// Parameters of the formant filter.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FormantParams {
+    /// F4 and F5, Hz (bandwidths from [`hawks_miller_bandwidth_hz`] at the reference F0).
+    pub higher_formants_hz: [f64; 2],
+    /// How the filtered flow becomes the output pressure.
+    pub radiation: Radiation,
+}
+
+impl Default for FormantParams {
+    fn default() -> Self {
+        Self { higher_formants_hz: DEFAULT_HIGHER_FORMANTS_HZ, radiation: Radiation::default() }
+    }
+}
+
+/// One trapezoidal state-variable resonator (low-pass output).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+struct Resonator {
+    a1: f64,
+    a2: f64,
+    a3: f64,
+    s1: f64,
+    s2: f64,
+}
+
+impl Resonator {
+    fn set(&mut self, f_hz: f64, b_hz: f64, fs_hz: f64) {
+        // Keep the resonance below Nyquist at any rate.
+        let f = f_hz.clamp(1.0, 0.45 * fs_hz);
+        let g = (core::f64::consts::PI * f / fs_hz).tan();
+        let k = (b_hz / f).clamp(1e-3, 2.0); // 1/Q
+        self.a1 = 1.0 / (1.0 + g * (g + k));
+        self.a2 = g * self.a1;
+        self.a3 = g * self.a2;
+    }
+
+    #[inline]
+    fn tick(&mut self, x: f64) -> f64 {
+        let v3 = x - self.s2;
+        let v1 = self.a1 * self.s1 + self.a2 * v3;
+        let v2 = self.s2 + self.a2 * self.s1 + self.a3 * v3;
+        self.s1 = 2.0 * v1 - self.s1;
+        self.s2 = 2.0 * v2 - self.s2;
+        v2
+    }
+}
+
+/// A cascade formant filter fed by the glottal flow.
+///
+/// [`tick`](Self::tick) takes U in m³/s and returns the radiated pressure, Pa; it and the
+/// setters never allocate, lock or panic.
+#[derive(Clone, Debug)]
+pub struct FormantFilter {
+    params: FormantParams,
+    fs_hz: f64,
+    beta: f64,
+    freq: [f64; RESONATORS],
+    bw: [f64; RESONATORS],
+    target_freq: [f64; RESONATORS],
+    target_bw: [f64; RESONATORS],
+    gliding: bool,
+    resonators: [Resonator; RESONATORS],
+    radiate: Differentiator,
+}
+
+impl FormantFilter {
+    /// A formant filter at `fs_hz` set to `target`.
+    pub fn new(
+        fs_hz: f64,
+        params: FormantParams,
+        target: &FormantTarget,
+    ) -> Result<Self, TractError> {
+        check_rate(fs_hz)?;
+        let [f4, f5] = params.higher_formants_hz;
+        if !(f4.is_finite() && f5.is_finite() && 1000.0 <= f4 && f4 < f5 && f5 <= 10_000.0) {
+            return Err(TractError::Param { name: "higher_formants_hz", value: f4 });
+        }
+        if !params.radiation.is_valid() {
+            return Err(TractError::Param {
+                name: "radiation",
+                value: params.radiation.listener_distance_m,
+            });
+        }
+        let mut filter = Self {
+            params,
+            fs_hz,
+            beta: smoothing_coefficient(SMOOTHING_TIME_S, fs_hz),
+            freq: [0.0; RESONATORS],
+            bw: [0.0; RESONATORS],
+            target_freq: [0.0; RESONATORS],
+            target_bw: [0.0; RESONATORS],
+            gliding: false,
+            resonators: [Resonator::default(); RESONATORS],
+            radiate: Differentiator::new(params.radiation, fs_hz),
+        };
+        filter.set_morph(target, target, 0.0);
+        filter.freq = filter.target_freq;
+        filter.bw = filter.target_bw;
+        filter.update();
+        filter.gliding = false;
+        Ok(filter)
+    }
+
+    /// Host sample rate, Hz.
+    pub fn sample_rate_hz(&self) -> f64 {
+        self.fs_hz
+    }
+
+    /// Current resonator frequencies F1–F5, Hz.
+    pub fn frequencies_hz(&self) -> [f64; RESONATORS] {
+        self.freq
+    }
+
+    /// Current resonator bandwidths B1–B5, Hz.
+    pub fn bandwidths_hz(&self) -> [f64; RESONATORS] {
+        self.bw
+    }
+
+    /// Changes the sample rate, keeping the formants (and the filter states).
+    pub fn set_sample_rate(&mut self, fs_hz: f64) -> Result<(), TractError> {
+        check_rate(fs_hz)?;
+        self.fs_hz = fs_hz;
+        self.beta = smoothing_coefficient(SMOOTHING_TIME_S, fs_hz);
+        self.radiate = Differentiator::new(self.params.radiation, fs_hz);
+        self.update();
+        Ok(())
+    }
+
+    /// Glides to `target` (over [`SMOOTHING_TIME_S`]).
+    pub fn set_target(&mut self, target: &FormantTarget) {
+        self.set_morph(target, target, 0.0);
+    }
+
+    /// Glides to formants interpolated between `a` and `b`: `x` = 0 gives `a`, 1 gives `b`
+    /// (clamped). Frequencies and bandwidths are interpolated on a log scale (equal
+    /// ratios per step, as pitch is heard).
+    pub fn set_morph(&mut self, a: &FormantTarget, b: &FormantTarget, x: f64) {
+        let x = if x.is_finite() { x.clamp(0.0, 1.0) } else { 0.0 };
+        let mix = |p: f64, q: f64| p.max(1.0).powf(1.0 - x) * q.max(1.0).powf(x);
+        let [f4, f5] = self.params.higher_formants_hz;
+        let hm = |f| hawks_miller_bandwidth_hz(f, HAWKS_MILLER_REFERENCE_F0_HZ);
+        for i in 0..3 {
+            self.target_freq[i] = mix(a.frequencies_hz[i], b.frequencies_hz[i]);
+            self.target_bw[i] = mix(a.bandwidths_hz[i], b.bandwidths_hz[i]);
+        }
+        self.target_freq[3] = f4;
+        self.target_freq[4] = f5;
+        self.target_bw[3] = hm(f4);
+        self.target_bw[4] = hm(f5);
+        self.gliding = true;
+    }
+
+    /// Silence inside; the formants jump to their targets.
+    pub fn reset(&mut self) {
+        self.resonators.iter_mut().for_each(|r| {
+            r.s1 = 0.0;
+            r.s2 = 0.0;
+        });
+        self.radiate.reset();
+        self.freq = self.target_freq;
+        self.bw = self.target_bw;
+        self.gliding = false;
+        self.update();
+    }
+
+    /// One sample: glottal flow `u_m3_per_s` in, radiated pressure out, Pa.
+    #[inline]
+    pub fn tick(&mut self, u_m3_per_s: f64) -> f64 {
+        if self.gliding {
+            self.glide();
+        }
+        let mut y = if u_m3_per_s.is_finite() { u_m3_per_s } else { 0.0 };
+        for r in &mut self.resonators {
+            y = r.tick(y);
+        }
+        self.radiate.tick(y)
+    }
+
+    fn glide(&mut self) {
+        let b = self.beta;
+        let mut moving = false;
+        for i in 0..RESONATORS {
+            for (cur, tgt) in
+                [(&mut self.freq[i], self.target_freq[i]), (&mut self.bw[i], self.target_bw[i])]
+            {
+                let d = tgt - *cur;
+                if d.abs() > 1e-6 * tgt {
+                    *cur += b * d;
+                    moving = true;
+                } else {
+                    *cur = tgt;
+                }
+            }
+        }
+        self.gliding = moving;
+        self.update();
+    }
+
+    fn update(&mut self) {
+        for i in 0..RESONATORS {
+            self.resonators[i].set(self.freq[i], self.bw[i], self.fs_hz);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::vowel::{Vowel, VowelData};
+
+    #[test]
+    fn table_bandwidths_are_the_hawks_miller_formula() {
+        let d = VowelData::builtin().unwrap();
+        for v in Vowel::ALL {
+            let t = d.formants(v);
+            for k in 0..3 {
+                let b =
+                    hawks_miller_bandwidth_hz(t.frequencies_hz[k], HAWKS_MILLER_REFERENCE_F0_HZ);
+                assert!(
+                    (b - t.bandwidths_hz[k]).abs() <= 0.05 + 1e-9,
+                    "{v} B{}: {b} vs {}",
+                    k + 1,
+                    t.bandwidths_hz[k]
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn resonator_has_unity_dc_gain() {
+        let mut r = Resonator::default();
+        r.set(500.0, 50.0, 48_000.0);
+        let mut y = 0.0;
+        for _ in 0..100_000 {
+            y = r.tick(1.0);
+        }
+        assert!((y - 1.0).abs() < 1e-9);
+    }
+}

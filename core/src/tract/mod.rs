@@ -1,0 +1,321 @@
+//! Vocal tracts: what turns the glottal volume flow U (m³/s) into the pressure radiated
+//! from the lips (Pa at [`Radiation::listener_distance_m`]).
+//!
+//! Two tracts and a bypass, behind one type, [`Tract`]:
+//! - [`Tube`]: a Kelly-Lochbaum lossless tube, the physical model. The flow enters at the
+//!   glottis end through a constant glottal reflection; the lips are an ideal open end
+//!   or Flanagan's radiation impedance ([`LipModel`]); a small propagation loss can be
+//!   added; the output is the far-field pressure `ρ/(4πr)·dU_lips/dt` of the flow out of
+//!   the lips.
+//! - [`FormantFilter`]: a cascade of resonators at Peterson & Barney's formants.
+//! - none: only the radiation of U itself, as if the lips sat at the glottis.
+//!
+//! # Why the tube's formants do not move with the sample rate
+//!
+//! A Kelly-Lochbaum tube whose sections are each one sample of travel long has its
+//! length tied to the rate: `L = N·c/fs`. Pink Trombone keeps N fixed, so its formants
+//! scale with fs. Here the length is the parameter and the rate sets N:
+//! - the tube runs at an internal rate `k·fs`, the smallest integer multiple of the host
+//!   rate of at least [`MIN_INTERNAL_RATE_HZ`] (88.2 kHz at 44.1 kHz, 96 kHz at 48 and
+//!   96 kHz, 192 kHz at 192 kHz), so its sections are never coarser than the ~0.4 cm of
+//!   the MRI area functions and the geometry is the same at every rate;
+//! - `N = ⌊L·k·fs/c⌋` whole sections, and the remaining fraction of a section is a
+//!   linearly interpolated delay (each way) at the glottis end, so the acoustic length is
+//!   exactly L. The glottis end, not the lips: a lengthened last section would average
+//!   the narrow lip opening of rounded vowels with its neighbours differently at each
+//!   rate (with the fraction at the lips, /u/ F2 moved by 1.9% between 48 and 192 kHz;
+//!   at the glottis, 0.4%);
+//! - the area function is stretched to L and each section takes the geometric mean of
+//!   the areas over its extent (the mean of ln A): scattering depends on area ratios, and
+//!   the arithmetic mean fills in narrow constrictions where the grid does not fall on
+//!   the table's boundaries (with it, /u/ F2 moved by 2.8% between 48 and 192 kHz);
+//! - the flow is interpolated linearly up to the internal rate and the output decimated
+//!   with a Kaiser-windowed sinc low-pass (flat to 0.4·fs, −80 dB above 0.5·fs);
+//! - every loss and boundary is defined in continuous time (bandwidths in Hz, the lip
+//!   load by its impedance, bilinear transform), not per sample.
+//!
+//! The alternative, a fixed internal rate with arbitrary-ratio resampling, would make
+//! the geometry identical at every rate, but it costs a polyphase resampler on both
+//! sides of the tube; the integer multiple needs only the decimating FIR.
+//!
+//! # Waves and stability under vowel morphs
+//!
+//! The scattering works on power-normalised waves (`p±/√Z`): each junction is then a
+//! rotation `[[t, −k], [k, t]]` with `k = (A₁ − A₂)/(A₁ + A₂)`, `t = √(1 − k²)`, which
+//! conserves the wave energy exactly whatever the areas do from one sample to the next.
+//! With |glottal reflection| ≤ 1, a passive lip load and a non-negative loss, the tube
+//! cannot gain energy from a change of shape, so morphs are stable by construction. The
+//! areas themselves glide towards their targets with a one-pole smoother of time
+//! constant [`SMOOTHING_TIME_S`], so a jump of vowel is a short, click-free sweep.
+
+mod formant;
+mod radiation;
+mod tube;
+
+pub use formant::{
+    DEFAULT_HIGHER_FORMANTS_HZ, FormantFilter, FormantParams, HAWKS_MILLER_REFERENCE_F0_HZ,
+    RESONATORS, hawks_miller_bandwidth_hz,
+};
+pub use radiation::{
+    DEFAULT_AIR_DENSITY_KG_PER_M3, DEFAULT_LISTENER_DISTANCE_M, LipModel, Radiation,
+};
+pub use tube::{
+    DEFAULT_GLOTTAL_REFLECTION, DEFAULT_LOSS_BANDWIDTH_HZ, DEFAULT_SPEED_OF_SOUND_M_PER_S,
+    DEFAULT_TRACT_LENGTH_CM, MAX_SHAPE_SECTIONS, MIN_INTERNAL_RATE_HZ, TRACT_LENGTH_RANGE_CM, Tube,
+    TubeParams,
+};
+
+use crate::vowel::{DataError, Vowel, VowelData};
+use core::fmt;
+use radiation::Differentiator;
+
+/// Time constant of the glide of areas and formants towards a new target, s. A design
+/// choice: a change of tract volume pumps air out of the lips (a jump from /ɑ/ to /i/
+/// changes it by 19 cm³ in a 17 cm tract), and with 5 ms that flow was a click in the test
+/// `a_vowel_change_does_not_click`; with 20 ms the largest step of the output during the
+/// change stays below that of the steady vowel.
+pub const SMOOTHING_TIME_S: f64 = 0.02;
+
+/// Per-sample coefficient of a one-pole smoother of time constant `tau_s` at `rate_hz`.
+fn smoothing_coefficient(tau_s: f64, rate_hz: f64) -> f64 {
+    1.0 - (-1.0 / (tau_s * rate_hz)).exp()
+}
+
+/// Sample rates the tracts accept, Hz (as the glottis).
+pub const SAMPLE_RATE_RANGE_HZ: (f64, f64) = (8_000.0, 768_000.0);
+
+fn check_rate(fs_hz: f64) -> Result<(), TractError> {
+    if fs_hz.is_finite() && (SAMPLE_RATE_RANGE_HZ.0..=SAMPLE_RATE_RANGE_HZ.1).contains(&fs_hz) {
+        Ok(())
+    } else {
+        Err(TractError::SampleRate(fs_hz))
+    }
+}
+
+/// A tract that cannot be built.
+#[derive(Clone, Debug, PartialEq)]
+pub enum TractError {
+    /// The sample rate is outside [`SAMPLE_RATE_RANGE_HZ`].
+    SampleRate(f64),
+    /// The tract length is outside [`TRACT_LENGTH_RANGE_CM`], cm.
+    Length(f64),
+    /// A parameter out of its range.
+    Param {
+        /// Its name.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+    },
+    /// An area function the tube cannot take.
+    Shape(String),
+    /// The vowel tables did not parse.
+    Data(DataError),
+}
+
+impl fmt::Display for TractError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::SampleRate(fs) => write!(
+                f,
+                "sample rate {fs} Hz is outside [{}, {}] Hz",
+                SAMPLE_RATE_RANGE_HZ.0, SAMPLE_RATE_RANGE_HZ.1
+            ),
+            Self::Length(cm) => write!(
+                f,
+                "tract_length_cm {cm} is outside [{}, {}]",
+                TRACT_LENGTH_RANGE_CM.0, TRACT_LENGTH_RANGE_CM.1
+            ),
+            Self::Param { name, value } => write!(f, "{name} = {value} is out of range"),
+            Self::Shape(why) => write!(f, "area function: {why}"),
+            Self::Data(e) => write!(f, "vowel data: {e}"),
+        }
+    }
+}
+
+impl std::error::Error for TractError {}
+
+impl From<DataError> for TractError {
+    fn from(e: DataError) -> Self {
+        Self::Data(e)
+    }
+}
+
+/// Which tract a voice uses.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub enum TractKind {
+    /// The Kelly-Lochbaum tube, [`Tube`].
+    #[default]
+    Tube,
+    /// The formant filter, [`FormantFilter`].
+    Formant,
+    /// No tract: the radiated pressure of the glottal flow itself.
+    None,
+}
+
+impl TractKind {
+    /// All three.
+    pub const ALL: [Self; 3] = [Self::Tube, Self::Formant, Self::None];
+
+    /// Short name, as on the command line (`tube`, `formant`, `none`).
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::Tube => "tube",
+            Self::Formant => "formant",
+            Self::None => "none",
+        }
+    }
+
+    /// The kind with this short name.
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|k| k.name() == name)
+    }
+}
+
+impl fmt::Display for TractKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// Parameters of every tract kind.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct TractParams {
+    /// For [`TractKind::Tube`] (holds `tract_length_cm`).
+    pub tube: TubeParams,
+    /// For [`TractKind::Formant`].
+    pub formant: FormantParams,
+    /// For [`TractKind::None`].
+    pub radiation: Radiation,
+}
+
+/// One of the tracts, set to a vowel or a morph between two. Built with the built-in
+/// vowel tables ([`VowelData::builtin`]); [`tick`](Self::tick) and every setter but
+/// [`set_sample_rate`](Self::set_sample_rate) never allocate, lock or panic.
+#[derive(Clone, Debug)]
+pub enum Tract {
+    /// The tube.
+    Tube(Tube),
+    /// The formant filter.
+    Formant(FormantFilter),
+    /// Radiation only.
+    None(Bypass),
+}
+
+/// The `none` tract: `ρ/(4πr)·dU/dt` of the glottal flow.
+#[derive(Clone, Debug)]
+pub struct Bypass {
+    radiation: Radiation,
+    radiate: Differentiator,
+}
+
+impl Bypass {
+    /// Radiation of U at `fs_hz`.
+    pub fn new(fs_hz: f64, radiation: Radiation) -> Result<Self, TractError> {
+        check_rate(fs_hz)?;
+        if !radiation.is_valid() {
+            return Err(TractError::Param {
+                name: "radiation",
+                value: radiation.listener_distance_m,
+            });
+        }
+        Ok(Self { radiation, radiate: Differentiator::new(radiation, fs_hz) })
+    }
+
+    /// One sample, Pa.
+    #[inline]
+    pub fn tick(&mut self, u_m3_per_s: f64) -> f64 {
+        self.radiate.tick(if u_m3_per_s.is_finite() { u_m3_per_s } else { 0.0 })
+    }
+}
+
+impl Tract {
+    /// A tract of `kind` at `fs_hz` set to `vowel`.
+    pub fn new(
+        kind: TractKind,
+        fs_hz: f64,
+        vowel: Vowel,
+        params: &TractParams,
+    ) -> Result<Self, TractError> {
+        let data = VowelData::builtin()?;
+        Ok(match kind {
+            TractKind::Tube => {
+                Self::Tube(Tube::new(fs_hz, params.tube, data.area_function(vowel))?)
+            }
+            TractKind::Formant => {
+                Self::Formant(FormantFilter::new(fs_hz, params.formant, data.formants(vowel))?)
+            }
+            TractKind::None => Self::None(Bypass::new(fs_hz, params.radiation)?),
+        })
+    }
+
+    /// Which kind this is.
+    pub fn kind(&self) -> TractKind {
+        match self {
+            Self::Tube(_) => TractKind::Tube,
+            Self::Formant(_) => TractKind::Formant,
+            Self::None(_) => TractKind::None,
+        }
+    }
+
+    /// Glides to `vowel`.
+    pub fn set_vowel(&mut self, vowel: Vowel) {
+        self.set_morph(vowel, vowel, 0.0);
+    }
+
+    /// Glides to the mix `(1 − x)·a + x·b` (areas for the tube, log formants for the
+    /// formant filter); `x` is clamped to 0–1.
+    pub fn set_morph(&mut self, a: Vowel, b: Vowel, x: f64) {
+        // The tables parsed when the tract was built, so this cannot fail here, and after
+        // the first call `builtin` is one atomic load (no lock, no allocation).
+        let Ok(data) = VowelData::builtin() else { return };
+        match self {
+            Self::Tube(t) => {
+                // Built-in area functions have 44 sections: always accepted.
+                let _ = t.set_morph(data.area_function(a), data.area_function(b), x);
+            }
+            Self::Formant(f) => f.set_morph(data.formants(a), data.formants(b), x),
+            Self::None(_) => {}
+        }
+    }
+
+    /// Sets the tube's length, cm (the formant filter and the bypass have none: their
+    /// formants are Peterson & Barney's men, and the length is only checked).
+    pub fn set_tract_length_cm(&mut self, cm: f64) -> Result<(), TractError> {
+        match self {
+            Self::Tube(t) => t.set_tract_length_cm(cm),
+            _ if cm.is_finite()
+                && (TRACT_LENGTH_RANGE_CM.0..=TRACT_LENGTH_RANGE_CM.1).contains(&cm) =>
+            {
+                Ok(())
+            }
+            _ => Err(TractError::Length(cm)),
+        }
+    }
+
+    /// Changes the sample rate (may allocate).
+    pub fn set_sample_rate(&mut self, fs_hz: f64) -> Result<(), TractError> {
+        match self {
+            Self::Tube(t) => t.set_sample_rate(fs_hz),
+            Self::Formant(f) => f.set_sample_rate(fs_hz),
+            Self::None(b) => {
+                *b = Bypass::new(fs_hz, b.radiation)?;
+                Ok(())
+            }
+        }
+    }
+
+    /// One sample: glottal flow in (m³/s), radiated pressure out (Pa).
+    #[inline]
+    pub fn tick(&mut self, u_m3_per_s: f64) -> f64 {
+        match self {
+            Self::Tube(t) => t.tick(u_m3_per_s),
+            Self::Formant(f) => f.tick(u_m3_per_s),
+            Self::None(b) => b.tick(u_m3_per_s),
+        }
+    }
+
+    /// The whole output for the flow `u` (offline; allocates the result).
+    pub fn process(&mut self, u: &[f64]) -> Vec<f64> {
+        u.iter().map(|&x| self.tick(x)).collect()
+    }
+}

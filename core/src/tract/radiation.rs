@@ -1,0 +1,159 @@
+//! Sound radiated from an opening: the far-field pressure of a simple source, and the
+//! acoustic load the opening puts on the tube's last section.
+
+use core::f64::consts::PI;
+
+/// Reference distance of the listener from the mouth, m. Not from the literature: a
+/// round reference distance (the radiated pressure falls as 1/r).
+pub const DEFAULT_LISTENER_DISTANCE_M: f64 = 1.0;
+
+/// Air density, kg/m³: Table 1 of the seesaw paper (1.15 kg/m³), the value the glottis
+/// uses too.
+pub const DEFAULT_AIR_DENSITY_KG_PER_M3: f64 = 1.15;
+
+/// Far-field radiation of the flow out of the mouth: a simple (monopole) source,
+/// `p(t) = ρ/(4πr) · dU/dt` (Flanagan 1972, *Speech Analysis, Synthesis and Perception*,
+/// 2nd ed., ch. 3: the low-frequency radiation from a small opening).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Radiation {
+    /// ρ, kg/m³.
+    pub air_density_kg_per_m3: f64,
+    /// r, distance from the mouth, m.
+    pub listener_distance_m: f64,
+}
+
+impl Default for Radiation {
+    fn default() -> Self {
+        Self {
+            air_density_kg_per_m3: DEFAULT_AIR_DENSITY_KG_PER_M3,
+            listener_distance_m: DEFAULT_LISTENER_DISTANCE_M,
+        }
+    }
+}
+
+impl Radiation {
+    /// `ρ/(4πr)`, Pa per (m³/s²).
+    pub fn gain(&self) -> f64 {
+        self.air_density_kg_per_m3 / (4.0 * PI * self.listener_distance_m)
+    }
+
+    pub(crate) fn is_valid(&self) -> bool {
+        (0.1..=2.0).contains(&self.air_density_kg_per_m3)
+            && (0.01..=100.0).contains(&self.listener_distance_m)
+    }
+}
+
+/// A first difference scaled to `ρ/(4πr)·dU/dt`, at a fixed rate.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Differentiator {
+    gain_per_sample: f64,
+    prev: f64,
+}
+
+impl Differentiator {
+    pub(crate) fn new(radiation: Radiation, rate_hz: f64) -> Self {
+        Self { gain_per_sample: radiation.gain() * rate_hz, prev: 0.0 }
+    }
+
+    /// The radiated pressure for the newest flow sample `u`, Pa.
+    #[inline]
+    pub(crate) fn tick(&mut self, u: f64) -> f64 {
+        let p = self.gain_per_sample * (u - self.prev);
+        self.prev = u;
+        p
+    }
+
+    pub(crate) fn reset(&mut self) {
+        self.prev = 0.0;
+    }
+}
+
+/// What the lips do to a pressure wave arriving from inside the tube.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum LipModel {
+    /// An ideal open end (pressure release): reflection −1 at every frequency. The
+    /// textbook boundary of the quarter-wave resonator (Fant 1960). The default: with it
+    /// the Story (2008) area functions at their measured lengths give the formants listed
+    /// with the published tables (e.g. /ɑ/ 690/1060/3066 Hz here against 696/1068/3031,
+    /// /i/ 267/2151/3058 against 263/2111/3010, /u/ 260/746/2306 against 259/757/2264);
+    /// the piston load below lowers F2 of open vowels by a further 10–12%.
+    #[default]
+    Open,
+    /// Flanagan's radiation load: the impedance of a piston in an infinite baffle as a
+    /// resistance `R = 128ρc/(9π²A)` in parallel with an inertance `L = 8ρa/(3πA)`,
+    /// `a = √(A/π)` (Flanagan 1972, ch. 3). Low frequencies reflect with −1 (and see an
+    /// end correction of `8a/(3π) ≈ 0.85a`), high ones escape: the formants widen with
+    /// frequency as in speech. Discretised with the bilinear transform.
+    Radiation,
+}
+
+/// The reflection filter `R(z) = p⁻/p⁺` at the lips, first order.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct LipReflection {
+    model: LipModel,
+    b0: f64,
+    b1: f64,
+    a1: f64,
+    x1: f64,
+    y1: f64,
+}
+
+impl LipReflection {
+    pub(crate) fn new(model: LipModel) -> Self {
+        Self { model, b0: -1.0, b1: 0.0, a1: 0.0, x1: 0.0, y1: 0.0 }
+    }
+
+    /// Sets the load for a last section of area `tube_area_m2` opening through lips of
+    /// area `lip_area_m2`, at `rate_hz`, with sound speed `c`.
+    pub(crate) fn set(&mut self, tube_area_m2: f64, lip_area_m2: f64, rate_hz: f64, c: f64) {
+        if self.model == LipModel::Open {
+            return;
+        }
+        // Impedances relative to the tube's Z0 = ρc/A_tube (ρ cancels).
+        let r = 128.0 / (9.0 * PI * PI) * tube_area_m2 / lip_area_m2;
+        let a = (lip_area_m2 / PI).sqrt();
+        let l = 8.0 * a / (3.0 * PI * c) * tube_area_m2 / lip_area_m2; // s
+        // R(s) = (s·l·(r − 1) − r) / (s·l·(r + 1) + r), s = K(1 − z⁻¹)/(1 + z⁻¹).
+        let kl = 2.0 * rate_hz * l;
+        let (n0, n1) = (kl * (r - 1.0) - r, -kl * (r - 1.0) - r);
+        let (d0, d1) = (kl * (r + 1.0) + r, -kl * (r + 1.0) + r);
+        self.b0 = n0 / d0;
+        self.b1 = n1 / d0;
+        self.a1 = d1 / d0;
+    }
+
+    /// The reflected wave for the arriving wave `x`.
+    #[inline]
+    pub(crate) fn tick(&mut self, x: f64) -> f64 {
+        let y = self.b0 * x + self.b1 * self.x1 - self.a1 * self.y1;
+        self.x1 = x;
+        self.y1 = y;
+        y
+    }
+
+    pub(crate) fn reset(&mut self) {
+        self.x1 = 0.0;
+        self.y1 = 0.0;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn flanagan_reflection_is_minus_one_at_dc_and_passive() {
+        let mut r = LipReflection::new(LipModel::Radiation);
+        r.set(3e-4, 3e-4, 96_000.0, 350.0);
+        // DC gain: (b0 + b1) / (1 + a1).
+        assert!(((r.b0 + r.b1) / (1.0 + r.a1) + 1.0).abs() < 1e-12);
+        // |R| ≤ 1 on the unit circle.
+        for k in 0..=100 {
+            let w = PI * k as f64 / 100.0;
+            let (c, s) = (w.cos(), w.sin());
+            let num = ((r.b0 + r.b1 * c).powi(2) + (r.b1 * s).powi(2)).sqrt();
+            let den = ((1.0 + r.a1 * c).powi(2) + (r.a1 * s).powi(2)).sqrt();
+            assert!(num / den <= 1.0 + 1e-12, "w = {w}: {}", num / den);
+        }
+    }
+}

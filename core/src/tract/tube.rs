@@ -1,0 +1,451 @@
+//! The lossless-tube tract: Kelly-Lochbaum scattering between cylindrical sections of
+//! equal length, in power-normalised waves. See the module docs of [`crate::tract`] for
+//! how it stays independent of the sample rate.
+
+use super::radiation::{Differentiator, LipModel, LipReflection, Radiation};
+use super::{SMOOTHING_TIME_S, TractError, check_rate, smoothing_coefficient};
+use crate::dsp::Decimator;
+use crate::vowel::{AreaFunction, mean_section_log_area};
+
+/// Speed of sound in the warm, humid air of the tract, m/s: 35 000 cm/s, the value
+/// Story, Titze & Hoffman (1996, Sec. III C) use with their area functions.
+pub const DEFAULT_SPEED_OF_SOUND_M_PER_S: f64 = 350.0;
+
+/// Default tract length, cm: an adult male tract of about 17 cm (Fant 1960); the MRI
+/// vowels of Story (2008) measure 16.1–19.6 cm, 17.1 cm for /ɑ/.
+pub const DEFAULT_TRACT_LENGTH_CM: f64 = 17.0;
+
+/// Shortest and longest tract lengths accepted, cm (a small child's to beyond the
+/// longest adult tracts).
+pub const TRACT_LENGTH_RANGE_CM: (f64, f64) = (8.0, 25.0);
+
+/// Default glottal reflection coefficient for pressure waves. The glottis here is a flow
+/// source that does not feel the tract, so its damping is a constant (1 would be a closed
+/// glottis). A reflection r adds `B = −ln(r)·c/(2πL)` to every resonance bandwidth:
+/// 0.9 adds 34 Hz at L = 17 cm, so that with [`DEFAULT_LOSS_BANDWIDTH_HZ`] the tube's
+/// bandwidths (about 45 Hz) lie within the 37–59 Hz that the formula of Hawks & Miller
+/// (1995) gives for the first formants of the vowel table. (Pink Trombone's 0.75 would
+/// add 94 Hz.)
+pub const DEFAULT_GLOTTAL_REFLECTION: f64 = 0.9;
+
+/// Default propagation loss, expressed as the bandwidth it adds to every resonance, Hz:
+/// a small share for the wall and viscous losses of a real tract (Fant 1960), which the
+/// lossless sections leave out. See [`DEFAULT_GLOTTAL_REFLECTION`] for the total.
+pub const DEFAULT_LOSS_BANDWIDTH_HZ: f64 = 10.0;
+
+/// The tube runs at an integer multiple of the host rate of at least this rate, Hz, so
+/// that its sections are at most 350/80 000 m = 0.44 cm long: no coarser than the
+/// 0.37–0.45 cm sections of the MRI area functions.
+pub const MIN_INTERNAL_RATE_HZ: f64 = 80_000.0;
+
+/// Most sections an area function handed to the tube may have.
+pub const MAX_SHAPE_SECTIONS: usize = 256;
+
+/// The tube's physical parameters.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TubeParams {
+    /// Length from the glottis to the lips, cm. Every area function is stretched or
+    /// squeezed uniformly to this length.
+    pub tract_length_cm: f64,
+    /// Reflection coefficient at the glottis for pressure waves, 0 to 1.
+    pub glottal_reflection: f64,
+    /// Propagation loss as the bandwidth it adds to every resonance, Hz (0 = lossless).
+    pub loss_bandwidth_hz: f64,
+    /// Boundary at the lips.
+    pub lips: LipModel,
+    /// c, m/s.
+    pub speed_of_sound_m_per_s: f64,
+    /// How the flow out of the lips becomes the output pressure.
+    pub radiation: Radiation,
+}
+
+impl Default for TubeParams {
+    fn default() -> Self {
+        Self {
+            tract_length_cm: DEFAULT_TRACT_LENGTH_CM,
+            glottal_reflection: DEFAULT_GLOTTAL_REFLECTION,
+            loss_bandwidth_hz: DEFAULT_LOSS_BANDWIDTH_HZ,
+            lips: LipModel::default(),
+            speed_of_sound_m_per_s: DEFAULT_SPEED_OF_SOUND_M_PER_S,
+            radiation: Radiation::default(),
+        }
+    }
+}
+
+impl TubeParams {
+    fn validate(&self) -> Result<(), TractError> {
+        check_length(self.tract_length_cm)?;
+        let checks = [
+            ("glottal_reflection", self.glottal_reflection, 0.0, 1.0),
+            ("loss_bandwidth_hz", self.loss_bandwidth_hz, 0.0, 500.0),
+            ("speed_of_sound_m_per_s", self.speed_of_sound_m_per_s, 200.0, 500.0),
+        ];
+        for (name, value, lo, hi) in checks {
+            if !(value.is_finite() && (lo..=hi).contains(&value)) {
+                return Err(TractError::Param { name, value });
+            }
+        }
+        if !self.radiation.is_valid() {
+            return Err(TractError::Param {
+                name: "radiation",
+                value: self.radiation.listener_distance_m,
+            });
+        }
+        Ok(())
+    }
+}
+
+fn check_length(cm: f64) -> Result<(), TractError> {
+    if cm.is_finite() && (TRACT_LENGTH_RANGE_CM.0..=TRACT_LENGTH_RANGE_CM.1).contains(&cm) {
+        Ok(())
+    } else {
+        Err(TractError::Length(cm))
+    }
+}
+
+/// A Kelly-Lochbaum tube fed by the glottal volume flow.
+///
+/// [`tick`](Self::tick) takes U in m³/s and returns the pressure radiated at the
+/// listener distance, Pa. It and every setter but [`set_sample_rate`](Self::set_sample_rate)
+/// never allocate, lock or panic.
+#[derive(Clone, Debug)]
+pub struct Tube {
+    params: TubeParams,
+    fs_hz: f64,
+    factor: usize,
+    rate_hz: f64,
+    /// Active sections; the first one is `1 + frac` sections long.
+    n: usize,
+    frac: f64,
+    /// Right-going wave arriving at the lip end of each section.
+    fwd: Vec<f64>,
+    /// Left-going wave arriving at the glottis end of each section.
+    bwd: Vec<f64>,
+    area: Vec<f64>,
+    target: Vec<f64>,
+    /// Reflection `k[j]` and transmission `t[j]` of the junction between sections
+    /// `j − 1` and `j` (index 0 unused).
+    k: Vec<f64>,
+    t: Vec<f64>,
+    lip_area: f64,
+    lip_target: f64,
+    gliding: bool,
+    beta: f64,
+    loss_gain: f64,
+    inject: f64,
+    sqrt_z_last: f64,
+    shape_a: Vec<f64>,
+    shape_b: Vec<f64>,
+    morph: f64,
+    lips: LipReflection,
+    glottis_in_prev: f64,
+    glottis_out_prev: f64,
+    radiate: Differentiator,
+    u_prev: f64,
+    decimator: Option<Decimator>,
+}
+
+impl Tube {
+    /// A tube at the host rate `fs_hz` with the shape `shape`.
+    pub fn new(fs_hz: f64, params: TubeParams, shape: &AreaFunction) -> Result<Self, TractError> {
+        params.validate()?;
+        check_rate(fs_hz)?;
+        check_shape(shape)?;
+        let factor = (MIN_INTERNAL_RATE_HZ / fs_hz).ceil().max(1.0) as usize;
+        let rate_hz = fs_hz * factor as f64;
+        let capacity = (TRACT_LENGTH_RANGE_CM.1 / 100.0 * rate_hz / params.speed_of_sound_m_per_s)
+            .ceil() as usize
+            + 2;
+        let zeros = || vec![0.0; capacity];
+        let shape_buf = || Vec::with_capacity(MAX_SHAPE_SECTIONS);
+        let mut tube = Self {
+            params,
+            fs_hz,
+            factor,
+            rate_hz,
+            n: 2,
+            frac: 0.0,
+            fwd: zeros(),
+            bwd: zeros(),
+            area: zeros(),
+            target: zeros(),
+            k: zeros(),
+            t: zeros(),
+            lip_area: 0.0,
+            lip_target: 0.0,
+            gliding: false,
+            beta: smoothing_coefficient(SMOOTHING_TIME_S, rate_hz),
+            loss_gain: (-core::f64::consts::PI * params.loss_bandwidth_hz / rate_hz).exp(),
+            inject: 0.0,
+            sqrt_z_last: 1.0,
+            shape_a: shape_buf(),
+            shape_b: shape_buf(),
+            morph: 0.0,
+            lips: LipReflection::new(params.lips),
+            glottis_in_prev: 0.0,
+            glottis_out_prev: 0.0,
+            radiate: Differentiator::new(params.radiation, rate_hz),
+            u_prev: 0.0,
+            decimator: (factor > 1).then(|| Decimator::new(factor)),
+        };
+        tube.shape_a.extend_from_slice(&shape.areas_m2);
+        tube.shape_b.extend_from_slice(&shape.areas_m2);
+        tube.layout();
+        tube.snap();
+        Ok(tube)
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &TubeParams {
+        &self.params
+    }
+
+    /// Host sample rate, Hz.
+    pub fn sample_rate_hz(&self) -> f64 {
+        self.fs_hz
+    }
+
+    /// Rate the tube itself runs at (an integer multiple of the host rate), Hz.
+    pub fn internal_rate_hz(&self) -> f64 {
+        self.rate_hz
+    }
+
+    /// Number of sections at the internal rate for the current length.
+    pub fn sections(&self) -> usize {
+        self.n
+    }
+
+    /// Changes the host sample rate: rebuilds the tube (allocates), keeping the
+    /// parameters and shape, with silence inside.
+    pub fn set_sample_rate(&mut self, fs_hz: f64) -> Result<(), TractError> {
+        let shape =
+            AreaFunction { source: "", section_length_m: 0.01, areas_m2: self.shape_a.clone() };
+        let (b, x) = (self.shape_b.clone(), self.morph);
+        let mut tube = Self::new(fs_hz, self.params, &shape)?;
+        tube.shape_b.clear();
+        tube.shape_b.extend_from_slice(&b);
+        tube.morph = x;
+        tube.layout();
+        tube.snap();
+        *self = tube;
+        Ok(())
+    }
+
+    /// Changes the tract length, cm. The fractional part of the length moves smoothly;
+    /// when the whole number of sections changes, the waves are kept section by section,
+    /// which may click: meant for changes between notes, not for vibrato.
+    pub fn set_tract_length_cm(&mut self, cm: f64) -> Result<(), TractError> {
+        check_length(cm)?;
+        self.params.tract_length_cm = cm;
+        let old_n = self.n;
+        self.layout();
+        if self.n != old_n {
+            for i in self.n..self.fwd.len() {
+                self.fwd[i] = 0.0;
+                self.bwd[i] = 0.0;
+            }
+            self.snap();
+        }
+        Ok(())
+    }
+
+    /// Glides to `shape` (over [`SMOOTHING_TIME_S`]).
+    pub fn set_shape(&mut self, shape: &AreaFunction) -> Result<(), TractError> {
+        self.set_morph(shape, shape, 0.0)
+    }
+
+    /// Glides to the shape `(1 − x)·a + x·b`: the two area functions, each stretched to
+    /// the tract length, mixed section by section. `x` is clamped to 0–1.
+    pub fn set_morph(
+        &mut self,
+        a: &AreaFunction,
+        b: &AreaFunction,
+        x: f64,
+    ) -> Result<(), TractError> {
+        check_shape(a)?;
+        check_shape(b)?;
+        self.shape_a.clear();
+        self.shape_a.extend_from_slice(&a.areas_m2);
+        self.shape_b.clear();
+        self.shape_b.extend_from_slice(&b.areas_m2);
+        self.set_morph_position(x);
+        Ok(())
+    }
+
+    /// Moves the mix between the two shapes of the last [`set_morph`](Self::set_morph),
+    /// 0 = the first, 1 = the second.
+    pub fn set_morph_position(&mut self, x: f64) {
+        self.morph = if x.is_finite() { x.clamp(0.0, 1.0) } else { 0.0 };
+        self.compute_target();
+        self.gliding = true;
+    }
+
+    /// Silence inside; the shape jumps to its target.
+    pub fn reset(&mut self) {
+        self.fwd.iter_mut().for_each(|x| *x = 0.0);
+        self.bwd.iter_mut().for_each(|x| *x = 0.0);
+        self.lips.reset();
+        self.radiate.reset();
+        self.glottis_in_prev = 0.0;
+        self.glottis_out_prev = 0.0;
+        self.u_prev = 0.0;
+        if let Some(d) = &mut self.decimator {
+            d.clear();
+        }
+        self.snap();
+    }
+
+    /// One host sample: glottal flow `u_m3_per_s` in, radiated pressure out, Pa.
+    #[inline]
+    pub fn tick(&mut self, u_m3_per_s: f64) -> f64 {
+        let u = if u_m3_per_s.is_finite() { u_m3_per_s } else { 0.0 };
+        let mut out = 0.0;
+        let step = 1.0 / self.factor as f64;
+        for m in 1..=self.factor {
+            // Linear interpolation up to the internal rate: its images lie above the host
+            // band and the decimator removes them.
+            let ui = self.u_prev + (u - self.u_prev) * (m as f64 * step);
+            out = self.step(ui);
+            if let Some(d) = &mut self.decimator {
+                d.push(out);
+            }
+        }
+        self.u_prev = u;
+        match &self.decimator {
+            Some(d) => d.output(),
+            None => out,
+        }
+    }
+
+    /// One step at the internal rate.
+    #[inline]
+    fn step(&mut self, u: f64) -> f64 {
+        if self.gliding {
+            self.glide();
+        }
+        let n = self.n;
+        let g = self.loss_gain;
+        let rg = self.params.glottal_reflection;
+        let (fwd, bwd) = (&mut self.fwd[..n], &mut self.bwd[..n]);
+        let (k, t) = (&self.k[..n], &self.t[..n]);
+        // The extra `frac` of a section at the glottis end: a linearly interpolated delay
+        // each way between the glottis and the first junction.
+        let phi = self.frac;
+        let arriving_glottis = (1.0 - phi) * bwd[0] + phi * self.glottis_in_prev;
+        self.glottis_in_prev = bwd[0];
+        let leaving = rg * arriving_glottis + self.inject * u;
+        let mut prev = fwd[0];
+        fwd[0] = g * ((1.0 - phi) * leaving + phi * self.glottis_out_prev);
+        self.glottis_out_prev = leaving;
+        for j in 1..n {
+            let (f_old, b_old) = (fwd[j], bwd[j]);
+            fwd[j] = g * (t[j] * prev - k[j] * b_old);
+            bwd[j - 1] = g * (k[j] * prev + t[j] * b_old);
+            prev = f_old;
+        }
+        let arriving = prev;
+        let reflected = match self.params.lips {
+            LipModel::Open => -arriving,
+            LipModel::Radiation => self.lips.tick(arriving),
+        };
+        bwd[n - 1] = g * reflected;
+        let u_lips = (arriving - reflected) / self.sqrt_z_last;
+        self.radiate.tick(u_lips)
+    }
+
+    /// Sections for the current length and rate.
+    fn layout(&mut self) {
+        let cap = self.fwd.len() - 1;
+        let exact =
+            self.params.tract_length_cm / 100.0 * self.rate_hz / self.params.speed_of_sound_m_per_s;
+        let n = (exact.floor() as usize).clamp(2, cap);
+        self.n = n;
+        self.frac = (exact - n as f64).clamp(0.0, 1.0);
+        self.compute_target();
+        self.gliding = true;
+    }
+
+    fn compute_target(&mut self) {
+        let exact = self.n as f64 + self.frac;
+        let x = self.morph;
+        for i in 0..self.n {
+            // Section 0 is `1 + frac` sections long (see `step`).
+            let from = if i == 0 { 0.0 } else { (i as f64 + self.frac) / exact };
+            let to = (i as f64 + 1.0 + self.frac) / exact;
+            let va = mean_section_log_area(&self.shape_a, from, to).exp();
+            let vb = mean_section_log_area(&self.shape_b, from, to).exp();
+            self.target[i] = (1.0 - x) * va + x * vb;
+        }
+        let la = self.shape_a.last().copied().unwrap_or(1e-4);
+        let lb = self.shape_b.last().copied().unwrap_or(1e-4);
+        self.lip_target = (1.0 - x) * la + x * lb;
+    }
+
+    /// Jumps to the target shape.
+    fn snap(&mut self) {
+        let n = self.n;
+        self.area[..n].copy_from_slice(&self.target[..n]);
+        self.lip_area = self.lip_target;
+        self.gliding = false;
+        self.update_coefficients();
+    }
+
+    /// Moves the areas one step towards their targets.
+    fn glide(&mut self) {
+        let n = self.n;
+        let b = self.beta;
+        let mut moving = false;
+        for (a, &t) in self.area[..n].iter_mut().zip(&self.target[..n]) {
+            let d = t - *a;
+            if d.abs() > 1e-7 * t {
+                *a += b * d;
+                moving = true;
+            } else {
+                *a = t;
+            }
+        }
+        let d = self.lip_target - self.lip_area;
+        if d.abs() > 1e-7 * self.lip_target {
+            self.lip_area += b * d;
+            moving = true;
+        } else {
+            self.lip_area = self.lip_target;
+        }
+        self.gliding = moving;
+        self.update_coefficients();
+    }
+
+    fn update_coefficients(&mut self) {
+        let n = self.n;
+        for j in 1..n {
+            let (a, b) = (self.area[j - 1], self.area[j]);
+            let s = a + b;
+            self.k[j] = (a - b) / s;
+            self.t[j] = 2.0 * (a * b).sqrt() / s;
+        }
+        let rho_c =
+            self.params.radiation.air_density_kg_per_m3 * self.params.speed_of_sound_m_per_s;
+        // A flow source in parallel with the glottal impedance: p⁺ = r·p⁻ + Z0·(1 + r)/2·U,
+        // in waves normalised by √Z0.
+        let z_first = rho_c / self.area[0];
+        self.inject = z_first.sqrt() * (1.0 + self.params.glottal_reflection) / 2.0;
+        self.sqrt_z_last = (rho_c / self.area[n - 1]).sqrt();
+        self.lips.set(
+            self.area[n - 1],
+            self.lip_area,
+            self.rate_hz,
+            self.params.speed_of_sound_m_per_s,
+        );
+    }
+}
+
+fn check_shape(shape: &AreaFunction) -> Result<(), TractError> {
+    let n = shape.areas_m2.len();
+    if n == 0 || n > MAX_SHAPE_SECTIONS {
+        return Err(TractError::Shape(format!("{n} sections (1 to {MAX_SHAPE_SECTIONS} allowed)")));
+    }
+    if let Some(a) = shape.areas_m2.iter().find(|a| !(a.is_finite() && **a > 0.0 && **a < 1e-2)) {
+        return Err(TractError::Shape(format!("area {a} m² is not within (0, 0.01) m²")));
+    }
+    Ok(())
+}

@@ -1,0 +1,383 @@
+//! One playable voice: a glottal source ([`VoiceSource`]) feeding its own vocal tract,
+//! with the note's envelope and expression. The [`Engine`](crate::engine::Engine) plays
+//! many of them.
+
+mod envelope;
+mod patch;
+pub mod source;
+
+pub use envelope::{Envelope, Stage};
+pub use patch::{MAX_VOICES, Patch, VoiceMode};
+pub use source::{Drive, Quality, SourceControl, SourceSettings, VoiceSource};
+
+use crate::dsp::{Noise, OnePole};
+use crate::glottis::{ConfigError, GlottisParams, ParamId};
+use crate::tract::{Tract, TractError, TractKind, TractParams};
+use crate::vowel::Vowel;
+use core::f64::consts::TAU;
+use core::fmt;
+
+/// Sound pressure at the listener (1 m) that the engine writes as full scale (1.0), Pa:
+/// 2 Pa is 100 dB SPL, so a sung vowel at a metre (75–90 dB SPL) sits 10–25 dB below full
+/// scale and a chord has headroom.
+pub const OUTPUT_FULL_SCALE_PA: f64 = 2.0;
+
+/// Exponent of the glottal length's fall with pitch, `L ∝ f0^−1.5` (see [`Voice::tick`]).
+const LEVEL_EXPONENT: f64 = 1.5;
+
+/// Crossfade when the tract kind changes, s.
+pub const TRACT_CROSSFADE_S: f64 = 0.02;
+
+/// Corner frequency of the first-order high-pass that shapes the aspiration noise, Hz:
+/// turbulence noise at the glottis is weak below ~0.5 kHz (Stevens 1998, ch. 2).
+const ASPIRATION_HIGHPASS_HZ: f64 = 500.0;
+
+/// A voice that cannot be built.
+#[derive(Clone, Debug, PartialEq)]
+pub enum VoiceError {
+    /// The glottis configuration.
+    Glottis(ConfigError),
+    /// The tract configuration.
+    Tract(TractError),
+}
+
+impl fmt::Display for VoiceError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::Glottis(e) => e.fmt(f),
+            Self::Tract(e) => e.fmt(f),
+        }
+    }
+}
+
+impl std::error::Error for VoiceError {}
+
+impl From<ConfigError> for VoiceError {
+    fn from(e: ConfigError) -> Self {
+        Self::Glottis(e)
+    }
+}
+
+impl From<TractError> for VoiceError {
+    fn from(e: TractError) -> Self {
+        Self::Tract(e)
+    }
+}
+
+/// The three tracts of a voice, built once so that switching never allocates.
+#[derive(Clone, Debug)]
+struct Tracts {
+    tube: Tract,
+    formant: Tract,
+    none: Tract,
+}
+
+impl Tracts {
+    fn new(fs_hz: f64, vowel: Vowel, length_cm: f64) -> Result<Self, TractError> {
+        let params = TractParams::default();
+        let mut tube = Tract::new(TractKind::Tube, fs_hz, vowel, &params)?;
+        tube.set_tract_length_cm(length_cm)?;
+        Ok(Self {
+            tube,
+            formant: Tract::new(TractKind::Formant, fs_hz, vowel, &params)?,
+            none: Tract::new(TractKind::None, fs_hz, vowel, &params)?,
+        })
+    }
+
+    fn get(&mut self, kind: TractKind) -> &mut Tract {
+        match kind {
+            TractKind::Tube => &mut self.tube,
+            TractKind::Formant => &mut self.formant,
+            TractKind::None => &mut self.none,
+        }
+    }
+
+    fn set_morph(&mut self, a: Vowel, b: Vowel, x: f64) {
+        self.tube.set_morph(a, b, x);
+        self.formant.set_morph(a, b, x);
+    }
+}
+
+/// Per-cycle random perturbations (jitter of the pitch, shimmer of the pressure),
+/// renewed once per period of the note and smoothed over one period.
+#[derive(Clone, Copy, Debug)]
+struct Perturbation {
+    phase: f64,
+    jitter: OnePole,
+    shimmer: OnePole,
+    jitter_target: f64,
+    shimmer_target: f64,
+}
+
+/// The continuous controls a voice reads on every sample (already smoothed).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct VoiceControls {
+    /// The fold.
+    pub glottis: GlottisParams,
+    /// Pitch bend, semitones.
+    pub bend_semitones: f64,
+    /// Extra vibrato depth from the modulation wheel, cents.
+    pub mod_depth_cents: f64,
+    /// Breathiness, 0–1.
+    pub breathiness: f64,
+}
+
+/// One voice.
+#[derive(Clone, Debug)]
+pub struct Voice {
+    fs_hz: f64,
+    source: VoiceSource,
+    tracts: Tracts,
+    tract: TractKind,
+    previous_tract: TractKind,
+    tract_fade: f64,
+    envelope: Envelope,
+    noise: Noise,
+    perturbation: Perturbation,
+    aspiration_state: f64,
+    /// The note held or last held.
+    key: Option<u8>,
+    /// Note pitch, Hz, gliding in legato.
+    pitch: OnePole,
+    pitch_target_hz: f64,
+    /// Pressure of this note, Pa.
+    note_ps_pa: f64,
+    since_note_on_s: f64,
+    vibrato_phase: f64,
+    /// Order of the last note-on, for stealing.
+    age: u64,
+    /// Samples in a row that the idle voice's tract has been below [`DORMANT_PA`].
+    quiet_samples: usize,
+}
+
+/// Below this output (Pa) for [`DORMANT_SAMPLES`] in a row, an idle voice stops ticking.
+const DORMANT_PA: f64 = 1e-9;
+
+/// See [`DORMANT_PA`].
+const DORMANT_SAMPLES: usize = 256;
+
+impl Voice {
+    /// A silent voice at `fs_hz` for `patch`, with noise seeded by `seed`. Allocates its
+    /// tracts and its source's decimator.
+    pub fn new(patch: &Patch, fs_hz: f64, seed: u64) -> Result<Self, VoiceError> {
+        let mut source = VoiceSource::new(patch.source(), fs_hz)?;
+        source.calibrate(patch.glottis.ps_pa);
+        let mut tracts = Tracts::new(fs_hz, patch.vowel_a, patch.tract_length_cm)?;
+        tracts.set_morph(patch.vowel_a, patch.vowel_b, patch.morph);
+        let period_s = 0.01;
+        Ok(Self {
+            fs_hz,
+            source,
+            tracts,
+            tract: patch.tract,
+            previous_tract: patch.tract,
+            tract_fade: 0.0,
+            envelope: Envelope::new(patch.attack_s, patch.release_s, fs_hz),
+            noise: Noise::new(seed),
+            perturbation: Perturbation {
+                phase: 0.0,
+                jitter: OnePole::new(0.0, period_s, fs_hz),
+                shimmer: OnePole::new(0.0, period_s, fs_hz),
+                jitter_target: 0.0,
+                shimmer_target: 0.0,
+            },
+            aspiration_state: 0.0,
+            key: None,
+            pitch: OnePole::new(440.0, patch.glide_s, fs_hz),
+            pitch_target_hz: 440.0,
+            note_ps_pa: patch.glottis.ps_pa,
+            since_note_on_s: 0.0,
+            vibrato_phase: 0.0,
+            age: 0,
+            quiet_samples: DORMANT_SAMPLES,
+        })
+    }
+
+    /// The key this voice plays or last played.
+    pub const fn key(&self) -> Option<u8> {
+        self.key
+    }
+
+    /// Envelope stage.
+    pub const fn stage(&self) -> Stage {
+        self.envelope.stage()
+    }
+
+    /// Envelope level, 0–1.
+    pub fn level(&self) -> f64 {
+        self.envelope.level()
+    }
+
+    /// Order of the last note-on.
+    pub const fn age(&self) -> u64 {
+        self.age
+    }
+
+    /// The source (for inspection).
+    pub const fn source(&self) -> &VoiceSource {
+        &self.source
+    }
+
+    /// Starts `key` at `velocity` (0–1). `glide` keeps the pitch gliding from the current
+    /// one (legato); `retrigger` restarts the attack. A voice already sounding carries on
+    /// from its current state, so a steal or a legato note has no click.
+    pub fn note_on(&mut self, key: u8, velocity: f64, patch: &Patch, age: u64, glide: bool) {
+        let hz = midi_to_hz(f64::from(key));
+        if !glide || self.envelope.stage() == Stage::Idle {
+            self.pitch.set(hz);
+        }
+        self.pitch_target_hz = hz;
+        let sensitivity = patch.velocity_sensitivity.clamp(0.0, 1.0);
+        let v = velocity.clamp(0.0, 1.0);
+        self.note_ps_pa = patch.glottis.ps_pa * (1.0 - sensitivity * (1.0 - v));
+        if self.envelope.stage() == Stage::Idle {
+            self.since_note_on_s = 0.0;
+            self.vibrato_phase = 0.0;
+            self.source.start(source::target_amplitude_m(self.note_ps_pa));
+        } else if !glide {
+            self.since_note_on_s = 0.0;
+        }
+        self.key = Some(key);
+        self.age = age;
+        self.envelope.set_times(patch.attack_s, patch.release_s, self.fs_hz);
+        self.envelope.gate_on();
+    }
+
+    /// Releases the note.
+    pub fn note_off(&mut self) {
+        self.envelope.gate_off();
+    }
+
+    /// Silences at once and returns to rest (all-sound-off).
+    pub fn kill(&mut self) {
+        self.envelope.kill();
+        self.source.rest();
+        self.key = None;
+    }
+
+    /// Applies the patch's settings that are not smoothed per sample: model, drive,
+    /// tract kind, vowels, morph, tract length, envelope times and glide. Never allocates.
+    pub fn apply(&mut self, patch: &Patch) {
+        self.source.set_model(patch.model);
+        self.source.set_drive(patch.drive);
+        self.source.set_quality(patch.quality);
+        if patch.tract != self.tract {
+            self.previous_tract = self.tract;
+            self.tract = patch.tract;
+            self.tract_fade = 1.0;
+        }
+        self.envelope.set_times(patch.attack_s, patch.release_s, self.fs_hz);
+        self.pitch = OnePole::new(self.pitch.value(), patch.glide_s, self.fs_hz);
+    }
+
+    /// Sets the vowel morph on both tracts (they glide to it).
+    pub fn set_morph(&mut self, a: Vowel, b: Vowel, x: f64) {
+        self.tracts.set_morph(a, b, x);
+    }
+
+    /// Sets the tube length, cm.
+    pub fn set_tract_length_cm(&mut self, cm: f64) {
+        // The engine passes only checked lengths.
+        let _ = self.tracts.tube.set_tract_length_cm(cm);
+    }
+
+    /// One output sample, Pa at the listener. Never allocates, locks or panics.
+    #[inline]
+    pub fn tick(&mut self, patch: &Patch, controls: &VoiceControls) -> f64 {
+        if self.envelope.stage() == Stage::Idle && self.tract_fade == 0.0 {
+            // Let the tract ring out after the source has stopped, then sleep.
+            if self.quiet_samples >= DORMANT_SAMPLES {
+                return 0.0;
+            }
+            let out = self.tracts.get(self.tract).tick(0.0);
+            self.quiet_samples = if out.abs() < DORMANT_PA { self.quiet_samples + 1 } else { 0 };
+            return out;
+        }
+        self.quiet_samples = 0;
+        let level = self.envelope.tick();
+        let dt = 1.0 / self.fs_hz;
+        self.since_note_on_s += dt;
+
+        // Pitch: note (or the fold's own √(K/M)/2π in a drone), bend, vibrato, jitter.
+        let base_hz = if patch.drone {
+            (controls.glottis.k_n_per_m / controls.glottis.m_kg).sqrt() / TAU
+        } else {
+            self.pitch.next(self.pitch_target_hz)
+        };
+        let vibrato_in = if patch.vibrato_delay_s > 0.0 {
+            (self.since_note_on_s / patch.vibrato_delay_s).min(1.0)
+        } else {
+            1.0
+        };
+        self.vibrato_phase = (self.vibrato_phase + patch.vibrato_rate_hz * dt).fract();
+        let vibrato_cents = (patch.vibrato_depth_cents * vibrato_in + controls.mod_depth_cents)
+            * (TAU * self.vibrato_phase).sin();
+        let (jitter, shimmer) = self.perturb(base_hz, patch, dt);
+        let f0_hz = base_hz
+            * ((controls.bend_semitones * 100.0 + vibrato_cents) / 1200.0).exp2()
+            * (1.0 + jitter);
+
+        // Pressure: the note's, shaped by the envelope (U ∝ √Ps, so Ps ∝ level² makes
+        // the flow follow the level), with shimmer.
+        let ps_note = self.note_ps_pa * shimmer;
+        let ps_pa = ps_note * level * level;
+        let held = matches!(self.envelope.stage(), Stage::Attack | Stage::Sustain);
+        let swing_m = source::target_amplitude_m(ps_note) * if held { 1.0 } else { level };
+        let mut glottis = controls.glottis;
+        glottis.ps_pa = ps_pa;
+        // Level across the range: transposing time makes dU/dt, and so the radiated
+        // pressure, grow as f0 at a fixed flow, and the tube's formants add more for high
+        // notes. The length of glottis that carries the flow scales as f0^−1.5 instead
+        // (the flow of eq. 13 is proportional to L while the force of eq. 12 depends only
+        // on A2/A1, so the motion is unchanged): the fold speaks at its own size at its
+        // own pitch √(K/M)/2π, and the level through the tube rises about 10 dB over four
+        // octaves, as the loudness of a singer's range does (the voice range profile).
+        let own_hz = (glottis.k_n_per_m / glottis.m_kg).sqrt() / TAU;
+        glottis.l_m = (glottis.l_m * (own_hz / base_hz.max(1.0)).powf(LEVEL_EXPONENT))
+            .clamp(ParamId::L.spec().min, ParamId::L.spec().max);
+        // Controls are checked by the engine; an invalid one leaves the last value.
+        let _ = self.source.set_params(glottis);
+        let u = self.source.tick(&SourceControl { f0_hz, ps_pa, swing_m });
+
+        // Aspiration: high-passed noise carried by the flow.
+        let white = self.noise.gaussian();
+        let a = (-TAU * ASPIRATION_HIGHPASS_HZ * dt).exp();
+        let hp = white - self.aspiration_state;
+        self.aspiration_state += (1.0 - a) * hp;
+        let u = u * (1.0 + controls.breathiness * hp);
+
+        self.radiate(u)
+    }
+
+    /// Feeds the flow to the tract (crossfading after a change of kind).
+    #[inline]
+    fn radiate(&mut self, u: f64) -> f64 {
+        let out = self.tracts.get(self.tract).tick(u);
+        if self.tract_fade > 0.0 {
+            let old = self.tracts.get(self.previous_tract).tick(u);
+            let mixed = self.tract_fade * old + (1.0 - self.tract_fade) * out;
+            self.tract_fade = (self.tract_fade - 1.0 / (TRACT_CROSSFADE_S * self.fs_hz)).max(0.0);
+            return mixed;
+        }
+        out
+    }
+
+    /// Jitter (relative pitch offset) and shimmer (pressure factor) for this sample.
+    fn perturb(&mut self, f0_hz: f64, patch: &Patch, dt: f64) -> (f64, f64) {
+        let p = &mut self.perturbation;
+        p.phase += f0_hz * dt;
+        if p.phase >= 1.0 {
+            p.phase = p.phase.fract();
+            p.jitter_target = patch.jitter * self.noise.gaussian();
+            p.shimmer_target = patch.shimmer_db * self.noise.gaussian();
+        }
+        let jitter = p.jitter.next(p.jitter_target);
+        let shimmer_db = p.shimmer.next(p.shimmer_target);
+        (jitter, (shimmer_db / 20.0 * core::f64::consts::LN_10).exp())
+    }
+}
+
+/// Equal-tempered frequency of a MIDI note number (A4 = 69 = 440 Hz), Hz.
+pub fn midi_to_hz(note: f64) -> f64 {
+    440.0 * ((note - 69.0) / 12.0).exp2()
+}

@@ -1,0 +1,148 @@
+//! Every setting of the playable instrument, with defaults for a natural adult voice.
+
+use crate::glottis::{Contact, GlottisParams, Model};
+use crate::tract::{DEFAULT_TRACT_LENGTH_CM, TractKind};
+use crate::vowel::Vowel;
+
+use super::source::{Drive, Quality, SourceSettings};
+
+/// How notes map to voices.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub enum VoiceMode {
+    /// Each note gets its own voice (up to [`Patch::voices`]).
+    #[default]
+    Poly,
+    /// One voice; a new note takes over at once (last-note priority).
+    Mono,
+    /// One voice; overlapping notes glide with portamento and do not restart the attack.
+    Legato,
+}
+
+/// Everything a voice needs to know; the engine smooths the continuous values.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Patch {
+    /// The fold. `ps_pa` is the subglottal pressure of a note at full velocity.
+    pub glottis: GlottisParams,
+    /// Exit law; changes crossfade.
+    pub model: Model,
+    /// Energy source of the seesaw.
+    pub drive: Drive,
+    /// Oversampling and corner correction of the source.
+    pub quality: Quality,
+    /// Contact law (the instrument seals; the paper leaks).
+    pub contact: Contact,
+    /// Tract kind; changes crossfade.
+    pub tract: TractKind,
+    /// Tube length, cm.
+    pub tract_length_cm: f64,
+    /// First vowel of the morph.
+    pub vowel_a: Vowel,
+    /// Second vowel of the morph.
+    pub vowel_b: Vowel,
+    /// Morph position, 0 (vowel a) to 1 (vowel b).
+    pub morph: f64,
+    /// Aspiration noise, 0–1 (relative to the flow that carries it).
+    pub breathiness: f64,
+    /// Vibrato rate, Hz.
+    pub vibrato_rate_hz: f64,
+    /// Vibrato depth (peak deviation), cents.
+    pub vibrato_depth_cents: f64,
+    /// Time from note-on until the vibrato has faded in, s.
+    pub vibrato_delay_s: f64,
+    /// Cycle-to-cycle pitch perturbation (relative standard deviation).
+    pub jitter: f64,
+    /// Cycle-to-cycle pressure perturbation, dB (standard deviation).
+    pub shimmer_db: f64,
+    /// Attack time, s.
+    pub attack_s: f64,
+    /// Release time, s.
+    pub release_s: f64,
+    /// How much note velocity lowers the pressure of soft notes, 0–1.
+    pub velocity_sensitivity: f64,
+    /// Pitch-bend range, semitones each way.
+    pub bend_range_semitones: f64,
+    /// Portamento time of legato glides, s.
+    pub glide_s: f64,
+    /// Number of voices, 1–[`MAX_VOICES`].
+    pub voices: usize,
+    /// Poly, mono or legato.
+    pub mode: VoiceMode,
+    /// The note sets the pitch (false) or the stiffness does, √(K/M)/2π (true).
+    pub drone: bool,
+    /// Output gain, dB.
+    pub gain_db: f64,
+}
+
+/// Most voices an engine plays at once.
+pub const MAX_VOICES: usize = 64;
+
+impl Default for Patch {
+    /// A natural adult voice:
+    /// - the fold of [`SourceSettings::default`] at Ps = 800 Pa, the upper end of the
+    ///   lung pressures of speech and singing models (500–800 Pa; Titze 1994) and well
+    ///   above the phonation threshold of 0.2–0.5 kPa;
+    /// - vibrato of 5.5 Hz and ±30 cents after 0.3 s (singers' vibrato is 5–7 Hz, with
+    ///   extents of ±0.3 to ±1 semitone; Sundberg 1987, "The Science of the Singing
+    ///   Voice");
+    /// - jitter 0.5% and shimmer 0.3 dB, inside the ranges of healthy voices (jitter
+    ///   under 1%, shimmer under 0.35 dB; Baken 1987);
+    /// - attack 40 ms and release 120 ms, a sung onset and offset;
+    /// - the vowel /ɑ/ in a 17 cm tube.
+    fn default() -> Self {
+        let source = SourceSettings::default();
+        let mut glottis = source.params;
+        glottis.ps_pa = 800.0;
+        Self {
+            glottis,
+            model: source.model,
+            drive: source.drive,
+            quality: source.quality,
+            contact: source.contact,
+            tract: TractKind::Tube,
+            tract_length_cm: DEFAULT_TRACT_LENGTH_CM,
+            vowel_a: Vowel::Aa,
+            vowel_b: Vowel::Iy,
+            morph: 0.0,
+            breathiness: 0.05,
+            vibrato_rate_hz: 5.5,
+            vibrato_depth_cents: 30.0,
+            vibrato_delay_s: 0.3,
+            jitter: 0.005,
+            shimmer_db: 0.3,
+            attack_s: 0.04,
+            release_s: 0.12,
+            velocity_sensitivity: 0.6,
+            bend_range_semitones: 2.0,
+            glide_s: 0.08,
+            voices: 8,
+            mode: VoiceMode::Poly,
+            drone: false,
+            gain_db: 0.0,
+        }
+    }
+}
+
+impl Patch {
+    /// The patch with no expression: no vibrato, jitter, shimmer or breath. What the
+    /// physics tests play, so that pitch and level are the model's alone.
+    pub fn plain() -> Self {
+        Self {
+            vibrato_depth_cents: 0.0,
+            jitter: 0.0,
+            shimmer_db: 0.0,
+            breathiness: 0.0,
+            ..Self::default()
+        }
+    }
+
+    /// The source settings of this patch.
+    pub fn source(&self) -> SourceSettings {
+        SourceSettings {
+            model: self.model,
+            params: self.glottis,
+            drive: self.drive,
+            contact: self.contact,
+            quality: self.quality,
+        }
+    }
+}

@@ -1,0 +1,496 @@
+//! The playable glottal source: a [`Glottis`] that starts, sustains, stops and sings in
+//! tune. This is Fulcrum's extension of the paper; with [`Drive::Paper`] it runs the pure
+//! equations.
+//!
+//! # Pitch: transposing time
+//!
+//! A note does not retune the fold by changing K. The oscillator integrates the paper's
+//! equations in its own time, and each output sample advances that time by
+//! `s/fs` with `s = f_note/f_natural`, where `f_natural` is the pitch the fold actually
+//! has at its current parameters and amplitude. Eq. (1) with M, K, B and the surface-wave
+//! delay τ of eq. (14) is then played back faster or slower as a whole, which is the same
+//! as scaling M by 1/s², B and τ by 1/s and keeping K (a fold that is lighter and thinner
+//! as it is stretched, as real folds are; Titze 1994, ch. 8): the waveform, open quotient
+//! and aerodynamic coupling are the same at every note, and only the pitch moves.
+//!
+//! `f_natural` is measured, not assumed: the aerodynamic force softens the spring (at the
+//! Fig. 3 parameters the fold swings 4.8% below √(K/M)/2π), by an amount that depends on
+//! the amplitude, Ps, X0 and r. Every cycle of X1 is timed in the oscillator's own time
+//! and the transposition is corrected by half of the error, so the voice stays in tune
+//! while any parameter moves, the way a singer corrects by ear. The stiffness K therefore
+//! sets the fold's character at a given note (how far the air bends its motion) rather
+//! than the pitch; in a drone, the note is √(K/M)/2π and K sets the pitch.
+//!
+//! # Drive: starting and sustaining the seesaw
+//!
+//! The seesaw model has no energy source: its force depends on X1 alone, so with B = 0 it
+//! keeps whatever amplitude it was started with, and with B > 0 it dies away. In a real
+//! larynx the missing energy comes from the phase lead of the exit over the entry (the
+//! mucosal wave that eq. 14 models with τ), which makes the air push the fold while it
+//! opens more than while it closes: an aerodynamic negative damping. [`Drive::Regulated`]
+//! adds that negative damping as a force `M·γ·Ẋ1` and regulates γ once per cycle so that
+//! the swing of X1 settles on a target set by the subglottal pressure: `γ = (g/T)·(1 −
+//! (a/a*)²)`, which halves the amplitude error every cycle (g = ½), feeds energy in while
+//! the swing is short of its target and takes it out when it is over it (at note-off the
+//! target falls to zero and the fold comes to rest). The target grows in proportion to Ps
+//! like the surface-wave model's limit cycle does ([`AMPLITUDE_PER_PA_M`]), so the two
+//! models swing alike at the same pressure. The surface-wave model needs no such term: it
+//! self-oscillates above its phonation threshold, driven by Ps itself.
+//!
+//! A fold at rest is set moving at note-on from a small displacement, like the paper's
+//! explicit start; this is silent because the flow of eq. (13) scales with √Ps and the
+//! pressure envelope starts from zero.
+//!
+//! # Closure corners: antialiasing
+//!
+//! With [`Contact::Sealed`] the flow is continuous but its slope jumps at every closure
+//! and reopening; the radiated pressure, a derivative, then steps, and a step aliases.
+//! Each corner is located between two samples from the exit displacement and corrected
+//! with the two-point polynomial band-limited ramp (polyBLAMP) of Esqueda, Välimäki &
+//! Bilbao (2016), scaled by the slope change; optionally the whole source runs
+//! oversampled and is decimated with a windowed-sinc low-pass.
+
+use crate::dsp::Decimator;
+use crate::glottis::{Contact, GlottalSample, Glottis, GlottisParams, Model, ParamId};
+
+/// Swing of X1 per pascal of subglottal pressure that the regulated seesaw aims for, m/Pa.
+///
+/// Measured on the surface-wave model at Table 2 (K = 80 N/m, B = 0.0065 N·s/m, τ =
+/// 1.18 ms): its limit-cycle swing is 0.48 mm at 200 Pa, 0.72 mm at 300 Pa, 1.19 mm at
+/// 500 Pa and 1.91 mm at 800 Pa, 2.4 µm/Pa throughout.
+pub const AMPLITUDE_PER_PA_M: f64 = 2.4e-6;
+
+/// Largest swing the regulator aims for, m.
+pub const MAX_AMPLITUDE_M: f64 = 3e-3;
+
+/// Loop gain g of the amplitude regulator: the fraction of the amplitude error removed
+/// per cycle (½: settled to 1% in seven cycles, far from the instability at g = 2).
+const REGULATOR_GAIN: f64 = 0.5;
+
+/// Strongest braking of the regulator, in units of 1/T: the swing falls by e^−2 per cycle.
+const MAX_BRAKING: f64 = 4.0;
+
+/// Fraction of the pitch error corrected per cycle.
+const TUNING_GAIN: f64 = 0.5;
+
+/// Range of the tuning correction (a fold whose own pitch is more than an octave from
+/// √(K/M)/2π is left at the limit).
+const WARP_RANGE: (f64, f64) = (0.5, 2.0);
+
+/// Start of a fold at rest, as a fraction of the target swing (regulated seesaw).
+const SEED_FRACTION: f64 = 0.3;
+
+/// Start of the surface-wave model at rest, m (it grows by itself from there).
+const WAVE_SEED_M: f64 = 1e-4;
+
+/// Duration of the crossfade when the model changes, s.
+pub const MODEL_CROSSFADE_S: f64 = 0.02;
+
+/// How the seesaw oscillation gets its energy.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub enum Drive {
+    /// The paper's equations: no energy source. A fold at rest is started at note-on from
+    /// the target swing and keeps it (B = 0) or dies away (B > 0).
+    Paper,
+    /// Regulated aerodynamic negative damping (see the module docs).
+    #[default]
+    Regulated,
+}
+
+/// Oversampling and band-limited corners.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct Quality {
+    /// The source runs at this multiple of the output rate (1, 2, 4 or 8).
+    pub oversampling: usize,
+    /// Correct each closure and reopening corner with a polyBLAMP.
+    pub blamp: bool,
+}
+
+impl Quality {
+    /// Every quality setting the instrument offers, cheapest first.
+    pub const ALL: [Self; 5] = [
+        Self { oversampling: 1, blamp: false },
+        Self { oversampling: 1, blamp: true },
+        Self { oversampling: 2, blamp: true },
+        Self { oversampling: 4, blamp: true },
+        Self { oversampling: 8, blamp: true },
+    ];
+}
+
+impl Default for Quality {
+    fn default() -> Self {
+        Self { oversampling: 2, blamp: true }
+    }
+}
+
+/// One fold model stepped together with what its corner correction needs.
+#[derive(Clone, Debug)]
+struct Fold {
+    glottis: Glottis,
+    last: GlottalSample,
+    /// The previous output, held back one step so that a corner between it and the
+    /// current step can correct both.
+    pending_u: f64,
+}
+
+impl Fold {
+    fn new(glottis: Glottis) -> Self {
+        let last = glottis.observe();
+        Self { glottis, last, pending_u: last.u_m3_per_s }
+    }
+
+    /// Steps the fold by `h_s` of its own time and returns its flow one step back, m³/s.
+    #[inline]
+    fn step(&mut self, h_s: f64, blamp: bool) -> f64 {
+        let prev = self.last;
+        let cur = self.glottis.advance(h_s);
+        let mut u = cur.u_m3_per_s;
+        if blamp {
+            let x02 = self.glottis.params().x02_m;
+            let (g0, g1) = (prev.x2_m + x02, cur.x2_m + x02);
+            if (g0 > 0.0) != (g1 > 0.0) {
+                let d = (g0 / (g0 - g1)).clamp(0.0, 1.0);
+                // Slope change of U per step at the corner: to 0 at closure, from 0 at
+                // reopening.
+                let jump =
+                    if g0 > 0.0 { -prev.dudt_m3_per_s2 * h_s } else { cur.dudt_m3_per_s2 * h_s };
+                self.pending_u += jump * (1.0 - d).powi(3) / 6.0;
+                u += jump * d.powi(3) / 6.0;
+            }
+        }
+        self.last = cur;
+        core::mem::replace(&mut self.pending_u, u)
+    }
+
+    fn reset_to(&mut self, x1_m: f64) {
+        // A start within ±1 cm is always accepted.
+        let _ = self.glottis.reset_to(x1_m.clamp(-0.01, 0.01));
+        self.last = self.glottis.observe();
+        self.pending_u = self.last.u_m3_per_s;
+    }
+}
+
+/// Times the cycles of X1 in the oscillator's own time and measures their swing.
+#[derive(Clone, Copy, Debug)]
+struct CycleTracker {
+    /// Own time since the last rising crossing, s.
+    since_crossing_s: f64,
+    center_m: f64,
+    min_m: f64,
+    max_m: f64,
+    prev_x_m: f64,
+    /// Whether X1 has gone below the center by the hysteresis since the last crossing.
+    below: bool,
+    /// Half the last swing: how far below the center X1 must go to arm a crossing, m.
+    hysteresis_m: f64,
+    /// Whether a first crossing has been seen since the last reset.
+    armed: bool,
+}
+
+/// A completed cycle.
+#[derive(Clone, Copy, Debug)]
+struct Cycle {
+    period_s: f64,
+    amplitude_m: f64,
+}
+
+impl CycleTracker {
+    fn new() -> Self {
+        Self {
+            since_crossing_s: 0.0,
+            center_m: 0.0,
+            min_m: f64::INFINITY,
+            max_m: f64::NEG_INFINITY,
+            prev_x_m: 0.0,
+            below: false,
+            hysteresis_m: 0.0,
+            armed: false,
+        }
+    }
+
+    /// Takes X1 after a step of `h_s`; returns the cycle that a rising crossing closed.
+    #[inline]
+    fn track(&mut self, x_m: f64, h_s: f64) -> Option<Cycle> {
+        self.since_crossing_s += h_s;
+        self.min_m = self.min_m.min(x_m);
+        self.max_m = self.max_m.max(x_m);
+        let (a, b) = (self.prev_x_m - self.center_m, x_m - self.center_m);
+        self.prev_x_m = x_m;
+        if b < -self.hysteresis_m {
+            self.below = true;
+        }
+        if !(self.below && a < 0.0 && b >= 0.0) {
+            return None;
+        }
+        self.below = false;
+        // Own time from the crossing to now, by linear interpolation.
+        let after_s = h_s * b / (b - a);
+        let period_s = self.since_crossing_s - after_s;
+        let cycle = Cycle { period_s, amplitude_m: 0.5 * (self.max_m - self.min_m) };
+        self.center_m = 0.5 * (self.max_m + self.min_m);
+        self.hysteresis_m = 0.5 * cycle.amplitude_m;
+        self.min_m = x_m;
+        self.max_m = x_m;
+        self.since_crossing_s = after_s;
+        let was_armed = core::mem::replace(&mut self.armed, true);
+        was_armed.then_some(cycle)
+    }
+
+    /// The swing so far, m (half the range since the last crossing or reset).
+    fn swing_m(&self) -> f64 {
+        if self.max_m >= self.min_m { 0.5 * (self.max_m - self.min_m) } else { 0.0 }
+    }
+}
+
+/// What a voice asks of its source for one output sample.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SourceControl {
+    /// The pitch to sound, Hz.
+    pub f0_hz: f64,
+    /// Subglottal pressure now, after envelope and velocity, Pa.
+    pub ps_pa: f64,
+    /// Swing of X1 the regulated seesaw aims for now, m: [`target_amplitude_m`] of the
+    /// note's pressure while it is held, falling to 0 as it is released.
+    pub swing_m: f64,
+}
+
+/// Settings of a [`VoiceSource`] that change rarely.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SourceSettings {
+    /// Exit law.
+    pub model: Model,
+    /// The fold's parameters; Ps here is ignored (the control carries it).
+    pub params: GlottisParams,
+    /// Energy source of the seesaw.
+    pub drive: Drive,
+    /// Contact law: [`Contact::Sealed`] for the instrument.
+    pub contact: Contact,
+    /// Oversampling and corner correction.
+    pub quality: Quality,
+}
+
+impl Default for SourceSettings {
+    /// The instrument's default fold: the Fig. 3 seesaw with the surface-wave model's
+    /// damping of Table 2 (B = 0.0065 N·s/m), so that both models share one parameter set.
+    fn default() -> Self {
+        let mut params = GlottisParams::fig3();
+        params.b_n_s_per_m = GlottisParams::table2_wave().b_n_s_per_m;
+        Self {
+            model: Model::Seesaw,
+            params,
+            drive: Drive::Regulated,
+            contact: Contact::Sealed,
+            quality: Quality::default(),
+        }
+    }
+}
+
+/// A glottis that plays notes; see the module docs.
+#[derive(Clone, Debug)]
+pub struct VoiceSource {
+    settings: SourceSettings,
+    fold: Fold,
+    /// The fold of the previous model while a model change fades out.
+    fading: Fold,
+    /// Remaining share of `fading` in the output, 1 → 0.
+    fade: f64,
+    fade_step: f64,
+    tracker: CycleTracker,
+    /// √(K/M)/2π, Hz.
+    f_linear_hz: f64,
+    /// Measured own period × √(K/M)/2π: the tuning correction.
+    warp: f64,
+    gamma_per_s: f64,
+    fs_hz: f64,
+    /// Decimators by 2, 4 and 8, all built at construction so that the quality can change
+    /// without allocating.
+    decimators: [Decimator; 3],
+}
+
+/// Index into [`VoiceSource::decimators`] for an oversampling factor above 1.
+fn decimator_index(oversampling: usize) -> usize {
+    match oversampling {
+        0..=2 => 0,
+        3 | 4 => 1,
+        _ => 2,
+    }
+}
+
+impl VoiceSource {
+    /// A source at rest at output rate `fs_hz`. Allocates the decimator.
+    pub fn new(settings: SourceSettings, fs_hz: f64) -> Result<Self, crate::glottis::ConfigError> {
+        let mut glottis = Glottis::new(settings.model, settings.params, fs_hz, 0.0)?;
+        glottis.set_contact(settings.contact);
+        let fold = Fold::new(glottis);
+        let p = &settings.params;
+        let mut source = Self {
+            settings,
+            fading: fold.clone(),
+            fold,
+            fade: 0.0,
+            fade_step: 1.0 / (MODEL_CROSSFADE_S * fs_hz),
+            tracker: CycleTracker::new(),
+            f_linear_hz: linear_frequency_hz(p),
+            warp: 1.0,
+            gamma_per_s: 0.0,
+            fs_hz,
+            decimators: [Decimator::new(2), Decimator::new(4), Decimator::new(8)],
+        };
+        source.calibrate(p.ps_pa.max(1.0));
+        Ok(source)
+    }
+
+    /// Settings in use.
+    pub const fn settings(&self) -> &SourceSettings {
+        &self.settings
+    }
+
+    /// The tuning correction: measured own period × √(K/M)/2π (1 for a linear spring).
+    pub const fn tuning_correction(&self) -> f64 {
+        self.warp
+    }
+
+    /// Runs the fold at rest for a short while at `ps_pa` to learn its own pitch, then
+    /// returns it to rest. No allocation; used at construction and after large changes.
+    pub fn calibrate(&mut self, ps_pa: f64) {
+        let f = self.f_linear_hz;
+        let n = (40.0 * self.fs_hz / f) as usize;
+        let swing_m = target_amplitude_m(ps_pa);
+        self.start(swing_m);
+        for _ in 0..n {
+            self.tick(&SourceControl { f0_hz: f, ps_pa, swing_m });
+        }
+        self.rest();
+    }
+
+    /// Back to rest, keeping the tuning correction.
+    pub fn rest(&mut self) {
+        self.fold.reset_to(0.0);
+        self.fade = 0.0;
+        self.tracker = CycleTracker::new();
+        self.gamma_per_s = 0.0;
+        self.decimators.iter_mut().for_each(Decimator::clear);
+    }
+
+    /// Sets a fold at rest moving (note-on) towards a swing of `swing_m`; a fold already
+    /// moving is left alone.
+    pub fn start(&mut self, swing_m: f64) {
+        let target = swing_m;
+        if self.tracker.swing_m() > 0.05 * target {
+            return;
+        }
+        let seed = match (self.settings.model, self.settings.drive) {
+            (Model::SurfaceWave, _) => WAVE_SEED_M,
+            (Model::Seesaw, Drive::Regulated) => SEED_FRACTION * target,
+            (Model::Seesaw, Drive::Paper) => target,
+        };
+        self.fold.reset_to(seed);
+        self.tracker = CycleTracker::new();
+        self.tracker.prev_x_m = seed;
+        let p = self.fold.glottis.params();
+        self.gamma_per_s = p.b_n_s_per_m / p.m_kg + REGULATOR_GAIN * self.f_linear_hz;
+    }
+
+    /// Replaces the fold's parameters (Ps is carried by the control). Never allocates.
+    pub fn set_params(&mut self, params: GlottisParams) -> Result<(), crate::glottis::ParamError> {
+        self.fold.glottis.set_params(params)?;
+        if self.fade > 0.0 {
+            // Valid for one fold, valid for the other.
+            let _ = self.fading.glottis.set_params(params);
+        }
+        self.settings.params = params;
+        self.f_linear_hz = linear_frequency_hz(&params);
+        Ok(())
+    }
+
+    /// Switches the exit law with a crossfade of [`MODEL_CROSSFADE_S`].
+    pub fn set_model(&mut self, model: Model) {
+        if model == self.settings.model {
+            return;
+        }
+        self.fading = self.fold.clone();
+        self.fade = 1.0;
+        self.fold.glottis.set_model(model);
+        self.settings.model = model;
+    }
+
+    /// Changes oversampling and corner correction. Never allocates; the decimator of the
+    /// new factor starts from silence.
+    pub fn set_quality(&mut self, quality: Quality) {
+        if quality != self.settings.quality {
+            let os = quality.oversampling;
+            self.settings.quality = Quality { oversampling: os.clamp(1, 8), ..quality };
+            self.decimators[decimator_index(os)].clear();
+        }
+    }
+
+    /// Chooses the drive.
+    pub fn set_drive(&mut self, drive: Drive) {
+        self.settings.drive = drive;
+    }
+
+    /// One output sample of glottal flow, m³/s. Never allocates, locks or panics.
+    #[inline]
+    pub fn tick(&mut self, control: &SourceControl) -> f64 {
+        let os = self.settings.quality.oversampling.max(1);
+        let rate = (control.f0_hz / self.f_linear_hz * self.warp).clamp(0.0, 64.0);
+        let h_s = rate / (self.fs_hz * os as f64);
+        let ps = control.ps_pa.clamp(0.0, ParamId::Ps.spec().max);
+        let _ = self.fold.glottis.set_param(ParamId::Ps, ps);
+        let target = control.swing_m;
+        if self.fade > 0.0 {
+            let _ = self.fading.glottis.set_param(ParamId::Ps, ps);
+        }
+        let mut u = 0.0;
+        for _ in 0..os {
+            let drive = match (self.settings.drive, self.settings.model) {
+                (Drive::Regulated, Model::Seesaw) => self.gamma_per_s,
+                _ => 0.0,
+            };
+            self.fold.glottis.set_drive(drive);
+            let mut sub = self.fold.step(h_s, self.settings.quality.blamp);
+            if self.fade > 0.0 {
+                self.fading.glottis.set_drive(drive);
+                let old = self.fading.step(h_s, self.settings.quality.blamp);
+                sub = self.fade * old + (1.0 - self.fade) * sub;
+                self.fade = (self.fade - self.fade_step / os as f64).max(0.0);
+            }
+            let (x1, _) = self.fold.glottis.state();
+            if let Some(cycle) = self.tracker.track(x1, h_s) {
+                self.on_cycle(cycle, target);
+            }
+            u = sub;
+            if os > 1 {
+                self.decimators[decimator_index(os)].push(sub);
+            }
+        }
+        if os > 1 { self.decimators[decimator_index(os)].output() } else { u }
+    }
+
+    /// Once per cycle: correct the tuning and the drive.
+    fn on_cycle(&mut self, cycle: Cycle, target_m: f64) {
+        if cycle.period_s > 0.0 && cycle.amplitude_m > 1e-7 {
+            let measured = (cycle.period_s * self.f_linear_hz).clamp(WARP_RANGE.0, WARP_RANGE.1);
+            self.warp += TUNING_GAIN * (measured - self.warp);
+        }
+        // The fold's period lies within the tuning range; outside it, use the nominal one.
+        let nominal = 1.0 / self.f_linear_hz;
+        let period = cycle.period_s.clamp(WARP_RANGE.0 * nominal, WARP_RANGE.1 * nominal);
+        let ratio = if target_m > 0.0 { cycle.amplitude_m / target_m } else { f64::INFINITY };
+        let g = (REGULATOR_GAIN * (1.0 - ratio * ratio)).max(-MAX_BRAKING);
+        let g = if g.is_finite() { g } else { -MAX_BRAKING };
+        // The air first makes up for the tissue's own damping B/M, then regulates.
+        let p = self.fold.glottis.params();
+        self.gamma_per_s = p.b_n_s_per_m / p.m_kg + g / period;
+    }
+}
+
+/// √(K/M)/2π, Hz.
+fn linear_frequency_hz(p: &GlottisParams) -> f64 {
+    (p.k_n_per_m / p.m_kg).sqrt() / (2.0 * core::f64::consts::PI)
+}
+
+/// The swing the regulated seesaw aims for at `ps_pa`, m.
+pub fn target_amplitude_m(ps_pa: f64) -> f64 {
+    (AMPLITUDE_PER_PA_M * ps_pa).clamp(0.0, MAX_AMPLITUDE_M)
+}
