@@ -4,6 +4,8 @@ use std::path::PathBuf;
 
 use clap::{Parser, Subcommand};
 use fulcrum_core::glottis::{DEFAULT_X1_START_M, ParamId};
+use fulcrum_core::tract::{TRACT_LENGTH_RANGE_CM, TractKind};
+use fulcrum_core::vowel::{self, Vowel};
 use fulcrum_core::{GlottisParams, Model};
 
 use crate::{demo, figures, render};
@@ -27,6 +29,8 @@ enum Command {
         #[arg(long, value_name = "DIR", default_value = "out/figures")]
         out: PathBuf,
     },
+    /// List the vowels with their formant targets and the sources of their data.
+    Vowels,
     /// Render the built-in demo into a directory and list what was made.
     Demo {
         /// Output directory (created if missing).
@@ -36,6 +40,9 @@ enum Command {
 }
 
 /// `fulcrum render`: the contract the tests and users rely on.
+///
+/// Without `--note` or `--midi` it renders the bare glottis model of the paper, started
+/// from `--x1-start`, through the chosen tract; with them, the playable engine.
 #[derive(Debug, clap::Args)]
 pub struct RenderArgs {
     /// Glottis model: `seesaw` (eq. 4) or `wave` (the surface-wave model, eq. 14).
@@ -44,55 +51,123 @@ pub struct RenderArgs {
     /// Sample rate, Hz.
     #[arg(long, value_name = "HZ", default_value_t = 48_000.0, allow_negative_numbers = true)]
     pub fs: f64,
-    /// Length of the render, s.
+    /// Length of the render, s (with --note: how long the note is held).
     #[arg(long, value_name = "S", default_value_t = 1.0, allow_negative_numbers = true)]
     pub duration: f64,
-    /// A model parameter in SI units, NAME one of m b k l rho ps x01 x02 x0 r kt sm tau
-    /// (repeatable). Defaults are the paper's Fig. 3 case.
-    #[arg(long = "param", value_name = "NAME=VALUE", value_parser = parse_param)]
-    pub params: Vec<(ParamId, f64)>,
-    /// Initial entry displacement X1, m (initial velocity 0).
+    /// A parameter in SI units, NAME one of m b k l rho ps x01 x02 x0 r kt sm tau, or
+    /// tract_length_cm (repeatable). Defaults: the paper's Fig. 3 case for the bare
+    /// model, the instrument's voice with --note or --midi.
+    #[arg(long = "param", value_name = "NAME=VALUE", value_parser = parse_setting)]
+    pub params: Vec<Setting>,
+    /// Initial entry displacement X1 of the bare model, m (initial velocity 0) [default:
+    /// 0.001].
     #[arg(
         long = "x1-start",
         value_name = "M",
-        default_value_t = DEFAULT_X1_START_M,
-        allow_negative_numbers = true
+        allow_negative_numbers = true,
+        conflicts_with_all = ["note", "midi"]
     )]
-    pub x1_start: f64,
-    /// Write the state per sample as CSV: t,x1,x2,a1,a2,u,dudt (SI units).
-    #[arg(long, value_name = "FILE.csv")]
+    pub x1_start: Option<f64>,
+    /// Vocal tract: the lossless tube, the formant filter, or none (the radiated source).
+    #[arg(long, value_name = "tube|formant|none", default_value = "tube", value_parser = parse_tract)]
+    pub tract: TractKind,
+    /// Vowel, by ARPAbet name: iy ih eh ae aa ao uh uw ah er.
+    #[arg(long, value_name = "NAME", default_value = "aa", value_parser = parse_vowel)]
+    pub vowel: Vowel,
+    /// Play one MIDI note (0–127), held for --duration, then released.
+    #[arg(long, value_name = "MIDI", value_parser = clap::value_parser!(u8).range(0..=127))]
+    pub note: Option<u8>,
+    /// Velocity of --note, 1–127.
+    #[arg(long, value_name = "1..127", default_value_t = 100, value_parser = clap::value_parser!(u8).range(1..=127))]
+    pub velocity: u8,
+    /// Play a standard MIDI file.
+    #[arg(long, value_name = "FILE.mid", conflicts_with = "note")]
+    pub midi: Option<PathBuf>,
+    /// Write the bare model's state per sample as CSV: t,x1,x2,a1,a2,u,dudt (SI units).
+    #[arg(long, value_name = "FILE.csv", conflicts_with_all = ["note", "midi"])]
     pub trace: Option<PathBuf>,
     /// Write the audio as a mono 32-bit float WAV at --fs.
     #[arg(long, value_name = "FILE.wav")]
     pub wav: Option<PathBuf>,
 }
 
+/// One `--param NAME=VALUE`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Setting {
+    /// A glottis parameter, SI units.
+    Glottis(ParamId, f64),
+    /// The tube's length, cm.
+    TractLengthCm(f64),
+}
+
 impl RenderArgs {
-    /// The Fig. 3 parameters with every `--param` applied, checked against their ranges.
-    pub fn glottis_params(&self) -> Result<GlottisParams, String> {
-        let mut p = GlottisParams::fig3();
-        for &(id, value) in &self.params {
-            p.set(id, value).map_err(|e| e.to_string())?;
+    /// `base` with every glottis `--param` applied, checked against their ranges.
+    pub fn glottis_params(&self, base: GlottisParams) -> Result<GlottisParams, String> {
+        let mut p = base;
+        for setting in &self.params {
+            if let Setting::Glottis(id, value) = *setting {
+                p.set(id, value).map_err(|e| e.to_string())?;
+            }
         }
         Ok(p)
     }
+
+    /// The tube length asked for, cm, if any.
+    pub fn tract_length_cm(&self) -> Option<f64> {
+        self.params.iter().rev().find_map(|s| match *s {
+            Setting::TractLengthCm(cm) => Some(cm),
+            Setting::Glottis(..) => None,
+        })
+    }
+
+    /// The bare model's start, m.
+    pub fn x1_start_m(&self) -> f64 {
+        self.x1_start.unwrap_or(DEFAULT_X1_START_M)
+    }
+}
+
+fn parse_tract(s: &str) -> Result<TractKind, String> {
+    TractKind::from_name(s)
+        .ok_or_else(|| format!("unknown tract `{s}` (expected tube, formant or none)"))
+}
+
+fn parse_vowel(s: &str) -> Result<Vowel, String> {
+    Vowel::from_name(s).ok_or_else(|| {
+        let names: Vec<&str> = Vowel::ALL.iter().map(|v| v.name()).collect();
+        format!("unknown vowel `{s}` (expected one of {})", names.join(" "))
+    })
 }
 
 fn parse_model(s: &str) -> Result<Model, String> {
     Model::from_name(s).ok_or_else(|| format!("unknown model `{s}` (expected seesaw or wave)"))
 }
 
-fn parse_param(s: &str) -> Result<(ParamId, f64), String> {
+fn parse_setting(s: &str) -> Result<Setting, String> {
     let (name, value) =
         s.split_once('=').ok_or_else(|| format!("`{s}` is not of the form NAME=VALUE"))?;
+    let number = || -> Result<f64, String> {
+        value.parse().map_err(|_| format!("value `{value}` of `{name}` is not a number"))
+    };
+    if name == "tract_length_cm" {
+        let cm = number()?;
+        let (lo, hi) = TRACT_LENGTH_RANGE_CM;
+        if !cm.is_finite() {
+            return Err("parameter `tract_length_cm` must be a finite number".to_owned());
+        }
+        if !(lo..=hi).contains(&cm) {
+            return Err(format!(
+                "parameter `tract_length_cm` = {cm} is outside its range [{lo}, {hi}]"
+            ));
+        }
+        return Ok(Setting::TractLengthCm(cm));
+    }
     let id = ParamId::from_name(name).ok_or_else(|| {
         let names: Vec<&str> = ParamId::ALL.iter().map(|id| id.spec().name).collect();
-        format!("unknown parameter `{name}` (expected one of {})", names.join(" "))
+        format!("unknown parameter `{name}` (expected one of {} tract_length_cm)", names.join(" "))
     })?;
-    let value: f64 =
-        value.parse().map_err(|_| format!("value `{value}` of `{name}` is not a number"))?;
+    let value = number()?;
     id.spec().check(value).map_err(|e| e.to_string())?;
-    Ok((id, value))
+    Ok(Setting::Glottis(id, value))
 }
 
 /// clap's message for an argument error, on one line and without its `error:` prefix.
@@ -111,6 +186,37 @@ pub fn run(cli: Cli) -> Result<(), String> {
             files.iter().for_each(|f| println!("{}", f.display()));
             Ok(())
         }
+        Command::Vowels => print_vowels(),
         Command::Demo { out } => demo::run(&out),
     }
+}
+
+fn print_vowels() -> Result<(), String> {
+    let list = vowel::list().map_err(|e| e.to_string())?;
+    let mut sources: Vec<&str> = Vec::new();
+    println!("name  IPA  word     F1 (Hz)  F2 (Hz)  F3 (Hz)  area function");
+    for v in &list {
+        let f = &v.formants.frequencies_hz;
+        let i = sources.iter().position(|s| *s == v.area_source).unwrap_or_else(|| {
+            sources.push(v.area_source);
+            sources.len() - 1
+        });
+        println!(
+            "{:<5} {:<4} {:<7} {:>8.0} {:>8.0} {:>8.0}  [{}]",
+            v.name,
+            v.ipa,
+            v.example_word,
+            f[0],
+            f[1],
+            f[2],
+            i + 1
+        );
+    }
+    for (i, s) in sources.iter().enumerate() {
+        println!("[{}] {s}", i + 1);
+    }
+    if let Some(v) = list.first() {
+        println!("formants: {}", v.formant_source);
+    }
+    Ok(())
 }

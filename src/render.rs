@@ -1,139 +1,224 @@
-//! `fulcrum render`: runs a glottis model sample by sample and streams its state to a CSV
-//! trace and its radiated sound to a WAV, so renders of any length use constant memory.
+//! `fulcrum render`: runs the bare glottis model or the playable engine sample by sample
+//! and streams the result to a CSV trace and a WAV, so renders of any length use constant
+//! memory.
 
 use std::fs::File;
-use std::io::{self, BufWriter, Write};
+use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
+use fulcrum_core::engine::{Engine, Event};
 use fulcrum_core::simulate::Run;
-use fulcrum_core::{GlottalSample, Glottis};
+use fulcrum_core::tract::{Tract, TractParams};
+use fulcrum_core::voice::{OUTPUT_FULL_SCALE_PA, Patch};
+use fulcrum_core::{GlottalSample, Glottis, GlottisParams};
 
 use crate::atomic::AtomicFile;
 use crate::cli::RenderArgs;
+use crate::midi::{self, TimedEvent};
 
 /// Header of the `--trace` CSV; columns in SI units (s, m, m, m², m², m³/s, m³/s²).
 pub const TRACE_HEADER: &str = "t,x1,x2,a1,a2,u,dudt";
 
-/// Distance at which the radiated source pressure is taken, m.
-const RADIATION_DISTANCE_M: f64 = 1.0;
+/// After the last event, the render goes on until the output has stayed below this level
+/// (−120 dBFS) for [`TAIL_QUIET_S`] with every voice idle.
+const TAIL_SILENCE: f64 = 1e-6;
 
-/// Sound pressure written as WAV full scale (1.0), Pa: 0.1 Pa is 74 dB SPL.
-pub const WAV_FULL_SCALE_PA: f64 = 0.1;
+/// See [`TAIL_SILENCE`], s.
+const TAIL_QUIET_S: f64 = 0.1;
 
-/// The radiated glottal source as a WAV sample: the far-field pressure of a simple
-/// source, p = ρ/(4π·d)·dU/dt at d = 1 m (Flanagan 1972, "Speech Analysis, Synthesis and
-/// Perception", §3.5), scaled so that [`WAV_FULL_SCALE_PA`] is 1.0. At the Fig. 3
-/// parameters the peaks are about 0.4.
-pub fn radiated_sample(s: &GlottalSample, rho_kg_per_m3: f64) -> f32 {
-    let p_pa =
-        rho_kg_per_m3 / (4.0 * std::f64::consts::PI * RADIATION_DISTANCE_M) * s.dudt_m3_per_s2;
-    (p_pa / WAV_FULL_SCALE_PA) as f32
-}
-
-/// One output of a render, written to a temporary file until every output is complete.
-enum Sink {
-    Trace(AtomicFile, BufWriter<File>, PathBuf),
-    Wav(AtomicFile, hound::WavWriter<BufWriter<File>>, PathBuf),
-}
+/// Longest tail after the last event, beyond the release time, s.
+const TAIL_MAX_S: f64 = 5.0;
 
 fn cannot_write(path: &Path, e: impl std::fmt::Display) -> String {
     format!("cannot write `{}`: {e}", path.display())
 }
 
-impl Sink {
-    fn trace(path: &Path) -> Result<Self, String> {
-        let file = AtomicFile::new(path).map_err(|e| cannot_write(path, e))?;
-        let mut w =
-            BufWriter::new(File::create(file.tmp_path()).map_err(|e| cannot_write(path, e))?);
-        writeln!(w, "{TRACE_HEADER}").map_err(|e| cannot_write(path, e))?;
-        Ok(Self::Trace(file, w, path.to_path_buf()))
+/// The output files of a render, each written to a temporary file until all are
+/// complete.
+struct Outputs {
+    trace: Option<(AtomicFile, BufWriter<File>, PathBuf)>,
+    wav: Option<(AtomicFile, hound::WavWriter<BufWriter<File>>, PathBuf)>,
+}
+
+impl Outputs {
+    fn open(trace: Option<&Path>, wav: Option<&Path>, fs_hz: f64) -> Result<Self, String> {
+        let trace = trace
+            .map(|path| {
+                let file = AtomicFile::new(path).map_err(|e| cannot_write(path, e))?;
+                let mut w = BufWriter::new(
+                    File::create(file.tmp_path()).map_err(|e| cannot_write(path, e))?,
+                );
+                writeln!(w, "{TRACE_HEADER}").map_err(|e| cannot_write(path, e))?;
+                Ok::<_, String>((file, w, path.to_path_buf()))
+            })
+            .transpose()?;
+        let wav = wav
+            .map(|path| {
+                if fs_hz.fract() != 0.0 {
+                    return Err(format!(
+                        "a WAV needs a whole number of samples per second, not {fs_hz}"
+                    ));
+                }
+                let file = AtomicFile::new(path).map_err(|e| cannot_write(path, e))?;
+                let spec = hound::WavSpec {
+                    channels: 1,
+                    sample_rate: fs_hz as u32,
+                    bits_per_sample: 32,
+                    sample_format: hound::SampleFormat::Float,
+                };
+                let w = hound::WavWriter::create(file.tmp_path(), spec)
+                    .map_err(|e| cannot_write(path, e))?;
+                Ok((file, w, path.to_path_buf()))
+            })
+            .transpose()?;
+        Ok(Self { trace, wav })
     }
 
-    fn wav(path: &Path, fs_hz: f64) -> Result<Self, String> {
-        if fs_hz.fract() != 0.0 {
-            return Err(format!("a WAV needs a whole number of samples per second, not {fs_hz}"));
-        }
-        let file = AtomicFile::new(path).map_err(|e| cannot_write(path, e))?;
-        let spec = hound::WavSpec {
-            channels: 1,
-            sample_rate: fs_hz.round() as u32,
-            bits_per_sample: 32,
-            sample_format: hound::SampleFormat::Float,
-        };
-        let w =
-            hound::WavWriter::create(file.tmp_path(), spec).map_err(|e| cannot_write(path, e))?;
-        Ok(Self::Wav(file, w, path.to_path_buf()))
-    }
-
-    fn write(&mut self, t_s: f64, s: &GlottalSample, rho: f64) -> Result<(), String> {
-        match self {
-            Self::Trace(_, w, path) => writeln!(
+    fn state(&mut self, t_s: f64, s: &GlottalSample) -> Result<(), String> {
+        if let Some((_, w, path)) = &mut self.trace {
+            writeln!(
                 w,
                 "{t_s:e},{:e},{:e},{:e},{:e},{:e},{:e}",
                 s.x1_m, s.x2_m, s.a1_m2, s.a2_m2, s.u_m3_per_s, s.dudt_m3_per_s2
             )
-            .map_err(|e| cannot_write(path, e)),
-            Self::Wav(_, w, path) => {
-                w.write_sample(radiated_sample(s, rho)).map_err(|e| cannot_write(path, e))
-            }
+            .map_err(|e| cannot_write(path, e))?;
         }
+        Ok(())
     }
 
-    /// Flushes the temporary file; the destination is not touched yet.
-    fn finish(self) -> Result<(AtomicFile, PathBuf), String> {
-        match self {
-            Self::Trace(file, w, path) => {
-                let f = w.into_inner().map_err(|e| cannot_write(&path, e.into_error()))?;
-                f.sync_all().map_err(|e| cannot_write(&path, e))?;
-                Ok((file, path))
-            }
-            Self::Wav(file, w, path) => {
-                w.finalize().map_err(|e| cannot_write(&path, e))?;
-                Ok((file, path))
-            }
+    fn audio(&mut self, sample: f64) -> Result<(), String> {
+        if let Some((_, w, path)) = &mut self.wav {
+            w.write_sample(sample as f32).map_err(|e| cannot_write(path, e))?;
         }
+        Ok(())
+    }
+
+    /// Completes every file, then gives each its final name; returns the names.
+    fn finish(self) -> Result<Vec<String>, String> {
+        let mut done = Vec::new();
+        if let Some((file, w, path)) = self.trace {
+            let f = w.into_inner().map_err(|e| cannot_write(&path, e.into_error()))?;
+            f.sync_all().map_err(|e| cannot_write(&path, e))?;
+            done.push((file, path));
+        }
+        if let Some((file, w, path)) = self.wav {
+            w.finalize().map_err(|e| cannot_write(&path, e))?;
+            done.push((file, path));
+        }
+        done.into_iter()
+            .map(|(file, path)| {
+                file.commit().map_err(|e| cannot_write(&path, e))?;
+                Ok(path.display().to_string())
+            })
+            .collect()
     }
 }
 
 /// Renders as the arguments say and returns a one-line summary.
 pub fn run(args: &RenderArgs) -> Result<String, String> {
-    let params = args.glottis_params()?;
-    let run = Run { model: args.model, params, fs_hz: args.fs, x1_start_m: args.x1_start };
-    let n = run.samples_in(args.duration).map_err(|e| e.to_string())?;
-    let mut glottis =
-        Glottis::new(run.model, params, run.fs_hz, run.x1_start_m).map_err(|e| e.to_string())?;
-
-    let mut sinks = Vec::new();
-    if let Some(path) = &args.trace {
-        sinks.push(Sink::trace(path)?);
-    }
-    if let Some(path) = &args.wav {
-        sinks.push(Sink::wav(path, run.fs_hz)?);
-    }
-
-    let mut peak_flow: f64 = 0.0;
-    for k in 1..=n {
-        let s = glottis.tick();
-        peak_flow = peak_flow.max(s.u_m3_per_s);
-        let t_s = k as f64 / run.fs_hz;
-        for sink in &mut sinks {
-            sink.write(t_s, &s, params.rho_kg_per_m3)?;
+    // Check everything that can be checked before any file is created.
+    let events = match (&args.midi, args.note) {
+        (Some(path), _) => {
+            let bytes = std::fs::read(path)
+                .map_err(|e| format!("cannot read `{}`: {e}", path.display()))?;
+            Some(midi::read_events(&bytes).map_err(|e| format!("`{}`: {e}", path.display()))?)
         }
-    }
+        (None, Some(key)) => {
+            let velocity = f64::from(args.velocity) / 127.0;
+            Some(vec![
+                TimedEvent { time_s: 0.0, event: Event::NoteOn { key, velocity } },
+                TimedEvent { time_s: args.duration.max(0.0), event: Event::NoteOff { key } },
+            ])
+        }
+        (None, None) => None,
+    };
+    render(args, events.as_deref())
+}
 
-    // Every output is complete on disk before any of them takes its final name.
-    let finished = sinks.into_iter().map(Sink::finish).collect::<Result<Vec<_>, String>>()?;
-    let mut written = Vec::new();
-    for (file, path) in finished {
-        file.commit().map_err(|e: io::Error| cannot_write(&path, e))?;
-        written.push(path.display().to_string());
-    }
+/// Renders `events` with the engine (or, for `None`, the bare model) into the outputs of
+/// `args`; returns a one-line summary.
+pub fn render(args: &RenderArgs, events: Option<&[TimedEvent]>) -> Result<String, String> {
+    let run = Run {
+        model: args.model,
+        params: args.glottis_params(GlottisParams::fig3())?,
+        fs_hz: args.fs,
+        x1_start_m: args.x1_start_m(),
+    };
+    let n = run.samples_in(args.duration).map_err(|e| e.to_string())?;
+    let mut outputs = Outputs::open(args.trace.as_deref(), args.wav.as_deref(), args.fs)?;
+    let (rendered, what) = match events {
+        Some(events) => (render_performance(args, events, &mut outputs)?, "engine"),
+        None => (render_bare(args, &run, n, &mut outputs)?, "bare model"),
+    };
+    let written = outputs.finish()?;
     let outputs = if written.is_empty() { "no output file".to_owned() } else { written.join(", ") };
     Ok(format!(
-        "rendered {:.3} s of the {} model at {} Hz ({n} samples, peak flow {:.1} cm³/s): {outputs}",
-        n as f64 / run.fs_hz,
-        run.model,
-        run.fs_hz,
-        peak_flow * 1e6,
+        "rendered {:.3} s ({what}: {} model, {} tract, vowel {}) at {} Hz: {outputs}",
+        rendered as f64 / args.fs,
+        args.model,
+        args.tract,
+        args.vowel,
+        args.fs,
     ))
+}
+
+/// The paper's model from its explicit start, through the chosen tract.
+fn render_bare(
+    args: &RenderArgs,
+    run: &Run,
+    n: usize,
+    outputs: &mut Outputs,
+) -> Result<usize, String> {
+    let mut glottis = Glottis::new(run.model, run.params, run.fs_hz, run.x1_start_m)
+        .map_err(|e| e.to_string())?;
+    let mut params = TractParams::default();
+    if let Some(cm) = args.tract_length_cm() {
+        params.tube.tract_length_cm = cm;
+    }
+    let mut tract =
+        Tract::new(args.tract, run.fs_hz, args.vowel, &params).map_err(|e| e.to_string())?;
+    for k in 1..=n {
+        let s = glottis.tick();
+        outputs.state(k as f64 / run.fs_hz, &s)?;
+        outputs.audio(tract.tick(s.u_m3_per_s) / OUTPUT_FULL_SCALE_PA)?;
+    }
+    Ok(n)
+}
+
+/// The playable engine, with the instrument's voice and every `--param` applied, playing
+/// `events`, and running on until the last release has died away.
+fn render_performance(
+    args: &RenderArgs,
+    events: &[TimedEvent],
+    outputs: &mut Outputs,
+) -> Result<usize, String> {
+    let mut patch = Patch::default();
+    patch.model = args.model;
+    patch.tract = args.tract;
+    patch.vowel_a = args.vowel;
+    patch.glottis = args.glottis_params(patch.glottis)?;
+    if let Some(cm) = args.tract_length_cm() {
+        patch.tract_length_cm = cm;
+    }
+    let fs = args.fs;
+    let mut engine = Engine::new(patch, fs).map_err(|e| e.to_string())?;
+    let last_event_s = events.iter().map(|e| e.time_s).fold(0.0, f64::max);
+    let end_of_events = (last_event_s * fs).round() as usize;
+    let longest = end_of_events + ((patch.release_s + TAIL_MAX_S) * fs) as usize;
+    let quiet_needed = (TAIL_QUIET_S * fs) as usize;
+    let (mut next, mut quiet, mut n) = (0, 0, 0);
+    while n < longest {
+        while next < events.len() && (events[next].time_s * fs).round() as usize <= n {
+            engine.handle(events[next].event);
+            next += 1;
+        }
+        let y = engine.tick();
+        outputs.audio(y)?;
+        n += 1;
+        quiet = if y.abs() < TAIL_SILENCE { quiet + 1 } else { 0 };
+        if n > end_of_events && engine.active_voices() == 0 && quiet >= quiet_needed {
+            break;
+        }
+    }
+    Ok(n)
 }

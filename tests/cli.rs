@@ -3,14 +3,17 @@
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 fn fulcrum(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_fulcrum")).args(args).output().expect("runs")
 }
 
-/// A fresh, empty directory for one test.
+/// A fresh, empty directory, unique to each call.
 fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("fulcrum-cli-{name}-{}", std::process::id()));
+    static NEXT: AtomicUsize = AtomicUsize::new(0);
+    let n = NEXT.fetch_add(1, Ordering::Relaxed);
+    let dir = std::env::temp_dir().join(format!("fulcrum-cli-{name}-{}-{n}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     dir
@@ -163,7 +166,110 @@ fn help_succeeds() {
     let out = fulcrum(&["render", "--help"]);
     assert!(out.status.success());
     let text = String::from_utf8_lossy(&out.stdout);
-    for flag in ["--model", "--fs", "--duration", "--param", "--x1-start", "--trace", "--wav"] {
+    for flag in [
+        "--model",
+        "--fs",
+        "--duration",
+        "--param",
+        "--x1-start",
+        "--trace",
+        "--wav",
+        "--tract",
+        "--vowel",
+        "--note",
+        "--velocity",
+        "--midi",
+    ] {
         assert!(text.contains(flag), "help lists {flag}");
     }
+}
+
+#[test]
+fn render_sings_a_note_and_runs_on_until_the_release_has_died_away() {
+    let dir = scratch("note");
+    let wav = dir.join("n.wav");
+    let out = fulcrum(&[
+        "render",
+        "--note",
+        "57",
+        "--velocity",
+        "90",
+        "--duration",
+        "0.5",
+        "--wav",
+        s(&wav),
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let mut reader = hound::WavReader::open(&wav).unwrap();
+    let x: Vec<f32> = reader.samples::<f32>().map(Result::unwrap).collect();
+    let seconds = x.len() as f64 / 48_000.0;
+    // Held for 0.5 s, then the release (0.12 s) and 0.1 s of silence, and no more.
+    assert!(seconds > 0.6 && seconds < 1.5, "{seconds} s");
+    let tail = &x[x.len() - 4800..];
+    assert!(tail.iter().all(|v| v.abs() < 1e-6), "ends in silence");
+    let peak = x.iter().fold(0.0f32, |m, v| m.max(v.abs()));
+    assert!(peak > 0.01 && peak < 1.0, "peak {peak}");
+}
+
+#[test]
+fn render_plays_a_midi_file() {
+    let dir = scratch("midi");
+    let wav = dir.join("p.wav");
+    let phrase = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/demo/phrase.mid");
+    let out = fulcrum(&["render", "--midi", phrase, "--wav", s(&wav)]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let mut reader = hound::WavReader::open(&wav).unwrap();
+    let n = reader.samples::<f32>().count();
+    // The phrase is 12 beats at 80 bpm (9 s) plus the release.
+    assert!((9.0..10.5).contains(&(n as f64 / 48_000.0)), "{n} samples");
+}
+
+#[test]
+fn tract_and_vowel_choose_the_sound() {
+    let dir = scratch("vowel");
+    let peak_of = |extra: &[&str]| {
+        let wav = dir.join("v.wav");
+        let out =
+            fulcrum(&[&["render", "--duration", "0.2", "--wav", s(&wav)][..], extra].concat());
+        assert!(out.status.success(), "{extra:?}: {}", String::from_utf8_lossy(&out.stderr));
+        let mut r = hound::WavReader::open(&wav).unwrap();
+        r.samples::<f32>().map(Result::unwrap).fold(0.0f32, |m, v| m.max(v.abs()))
+    };
+    let aa = peak_of(&[]);
+    let iy = peak_of(&["--vowel", "iy"]);
+    let formant = peak_of(&["--tract", "formant"]);
+    let none = peak_of(&["--tract", "none"]);
+    let longer = peak_of(&["--param", "tract_length_cm=19"]);
+    for v in [aa, iy, formant, none, longer] {
+        assert!(v > 1e-3 && v.is_finite());
+    }
+    assert!(aa != iy && aa != formant && aa != none && aa != longer);
+}
+
+#[test]
+fn vowels_lists_the_ten_vowels_and_their_sources() {
+    let out = fulcrum(&["vowels"]);
+    assert!(out.status.success());
+    let text = String::from_utf8_lossy(&out.stdout);
+    for name in ["iy", "ih", "eh", "ae", "aa", "ao", "uh", "uw", "ah", "er"] {
+        assert!(text.lines().any(|l| l.starts_with(name)), "{name} listed");
+    }
+    assert!(text.contains("Story") && text.contains("Peterson"));
+}
+
+#[test]
+fn bad_performance_input_is_one_line_exit_2_and_no_file() {
+    let dir = scratch("badmidi");
+    let corrupt = dir.join("corrupt.mid");
+    std::fs::write(&corrupt, b"MThd\x00\x00\x00\x06garbage").unwrap();
+    let missing = dir.join("missing.mid");
+    assert_rejected(&["render", "--midi", s(&missing), "--wav", "WAV"], "missing.mid");
+    assert_rejected(&["render", "--midi", s(&corrupt), "--wav", "WAV"], "corrupt.mid");
+    assert_rejected(&["render", "--note", "128", "--wav", "WAV"], "128");
+    assert_rejected(&["render", "--note", "60", "--velocity", "0", "--wav", "WAV"], "0");
+    assert_rejected(&["render", "--note", "60", "--trace", "CSV", "--wav", "WAV"], "--trace");
+    assert_rejected(&["render", "--note", "60", "--midi", "x.mid", "--wav", "WAV"], "--midi");
+    assert_rejected(&["render", "--tract", "pipe", "--wav", "WAV"], "pipe");
+    assert_rejected(&["render", "--vowel", "oo", "--wav", "WAV"], "oo");
+    assert_rejected(&["render", "--param", "tract_length_cm=3", "--wav", "WAV"], "tract_length_cm");
 }

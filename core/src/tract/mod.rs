@@ -69,17 +69,14 @@ use crate::vowel::{DataError, Vowel, VowelData};
 use core::fmt;
 use radiation::Differentiator;
 
+pub(crate) use crate::dsp::smoothing_coefficient;
+
 /// Time constant of the glide of areas and formants towards a new target, s. A design
 /// choice: a change of tract volume pumps air out of the lips (a jump from /ɑ/ to /i/
 /// changes it by 19 cm³ in a 17 cm tract), and with 5 ms that flow was a click in the test
 /// `a_vowel_change_does_not_click`; with 20 ms the largest step of the output during the
 /// change stays below that of the steady vowel.
 pub const SMOOTHING_TIME_S: f64 = 0.02;
-
-/// Per-sample coefficient of a one-pole smoother of time constant `tau_s` at `rate_hz`.
-fn smoothing_coefficient(tau_s: f64, rate_hz: f64) -> f64 {
-    1.0 - (-1.0 / (tau_s * rate_hz)).exp()
-}
 
 /// Sample rates the tracts accept, Hz (as the glottis).
 pub const SAMPLE_RATE_RANGE_HZ: (f64, f64) = (8_000.0, 768_000.0);

@@ -28,9 +28,17 @@ const LEVEL_EXPONENT: f64 = 1.5;
 /// Crossfade when the tract kind changes, s.
 pub const TRACT_CROSSFADE_S: f64 = 0.02;
 
-/// Corner frequency of the first-order high-pass that shapes the aspiration noise, Hz:
-/// turbulence noise at the glottis is weak below ~0.5 kHz (Stevens 1998, ch. 2).
-const ASPIRATION_HIGHPASS_HZ: f64 = 500.0;
+/// Band of the aspiration noise, Hz (first-order high- and low-pass corners): turbulence
+/// noise at the glottis lies mostly between about 0.5 and 5 kHz (Stevens 1998,
+/// "Acoustic Phonetics", ch. 2).
+const ASPIRATION_BAND_HZ: (f64, f64) = (500.0, 5000.0);
+
+/// Aspiration noise per unit of breathiness, relative to the flow of the fold at its own
+/// size (before the length scaling of [`Voice::tick`]). A calibration, not a physical
+/// constant: at breathiness 1 the noise radiated through the tube is about as loud as the
+/// voiced sound (measured at MIDI note 50 with the default patch); at the default 0.05 it
+/// is about 26 dB below it.
+const ASPIRATION_GAIN: f64 = 0.01;
 
 /// A voice that cannot be built.
 #[derive(Clone, Debug, PartialEq)]
@@ -134,7 +142,8 @@ pub struct Voice {
     envelope: Envelope,
     noise: Noise,
     perturbation: Perturbation,
-    aspiration_state: f64,
+    /// States of the aspiration band-pass (high-pass, low-pass).
+    aspiration_state: (f64, f64),
     /// The note held or last held.
     key: Option<u8>,
     /// Note pitch, Hz, gliding in legato.
@@ -181,7 +190,7 @@ impl Voice {
                 jitter_target: 0.0,
                 shimmer_target: 0.0,
             },
-            aspiration_state: 0.0,
+            aspiration_state: (0.0, 0.0),
             key: None,
             pitch: OnePole::new(440.0, patch.glide_s, fs_hz),
             pitch_target_hz: 440.0,
@@ -339,12 +348,15 @@ impl Voice {
         let _ = self.source.set_params(glottis);
         let u = self.source.tick(&SourceControl { f0_hz, ps_pa, swing_m });
 
-        // Aspiration: high-passed noise carried by the flow.
+        // Aspiration: band-limited noise carried by the flow, so it is loudest while the
+        // glottis is open and stops with it.
         let white = self.noise.gaussian();
-        let a = (-TAU * ASPIRATION_HIGHPASS_HZ * dt).exp();
-        let hp = white - self.aspiration_state;
-        self.aspiration_state += (1.0 - a) * hp;
-        let u = u * (1.0 + controls.breathiness * hp);
+        let (hp_state, lp_state) = &mut self.aspiration_state;
+        let hp = white - *hp_state;
+        *hp_state += (1.0 - (-TAU * ASPIRATION_BAND_HZ.0 * dt).exp()) * hp;
+        *lp_state += (1.0 - (-TAU * ASPIRATION_BAND_HZ.1 * dt).exp()) * (hp - *lp_state);
+        let length_ratio = glottis.l_m / controls.glottis.l_m;
+        let u = u * (1.0 + controls.breathiness * ASPIRATION_GAIN * *lp_state / length_ratio);
 
         self.radiate(u)
     }

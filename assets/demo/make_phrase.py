@@ -1,0 +1,70 @@
+#!/usr/bin/env python3
+"""Writes phrase.mid, the demo phrase that `fulcrum demo` renders.
+
+A short baritone line in D minor that ends on a held chord, with the modulation wheel
+deepening the vibrato of the long notes. Standard library only:
+`python3 assets/demo/make_phrase.py` rewrites the file beside this script.
+"""
+import os
+import struct
+
+TICKS_PER_BEAT = 480
+TEMPO_US_PER_BEAT = 750_000  # 80 beats per minute
+
+# (start beat, length in beats, MIDI key, velocity)
+MELODY = [
+    (0.0, 1.0, 50, 90),   # D3
+    (1.0, 0.5, 53, 80),   # F3
+    (1.5, 0.5, 55, 84),   # G3
+    (2.0, 1.5, 57, 100),  # A3
+    (3.5, 0.5, 55, 76),   # G3
+    (4.0, 1.0, 53, 86),   # F3
+    (5.0, 1.0, 52, 80),   # E3
+    (6.0, 2.0, 50, 96),   # D3
+]
+CHORD_START, CHORD_BEATS = 8.5, 3.5
+CHORD = [(38, 70), (45, 74), (50, 80), (53, 84), (57, 90)]  # D2 A2 D3 F3 A3
+
+
+def var_len(n):
+    out = [n & 0x7F]
+    n >>= 7
+    while n:
+        out.append(0x80 | (n & 0x7F))
+        n >>= 7
+    return bytes(reversed(out))
+
+
+def main():
+    events = []  # (tick, order, bytes)
+    for start, beats, key, vel in MELODY:
+        on, off = int(start * TICKS_PER_BEAT), int((start + beats) * TICKS_PER_BEAT)
+        events.append((on, 1, bytes([0x90, key, vel])))
+        events.append((off, 0, bytes([0x80, key, 0])))
+    for key, vel in CHORD:
+        on = int(CHORD_START * TICKS_PER_BEAT)
+        off = int((CHORD_START + CHORD_BEATS) * TICKS_PER_BEAT)
+        events.append((on, 1, bytes([0x90, key, vel])))
+        events.append((off, 0, bytes([0x80, key, 0])))
+    # Modulation wheel: a swell of vibrato over the long A3 and over the chord.
+    for beat, value in [(2.0, 0), (2.75, 40), (3.5, 0), (9.0, 0), (11.0, 60), (12.0, 0)]:
+        events.append((int(beat * TICKS_PER_BEAT), 2, bytes([0xB0, 1, value])))
+    events.sort(key=lambda e: (e[0], e[1]))
+
+    track = bytearray()
+    track += var_len(0) + b"\xff\x51\x03" + TEMPO_US_PER_BEAT.to_bytes(3, "big")
+    last = 0
+    for tick, _, data in events:
+        track += var_len(tick - last) + data
+        last = tick
+    track += var_len(0) + b"\xff\x2f\x00"
+
+    smf = b"MThd" + struct.pack(">IHHH", 6, 0, 1, TICKS_PER_BEAT)
+    smf += b"MTrk" + struct.pack(">I", len(track)) + bytes(track)
+    path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "phrase.mid")
+    with open(path, "wb") as f:
+        f.write(smf)
+
+
+if __name__ == "__main__":
+    main()
