@@ -25,7 +25,8 @@ enum Command {
     Render(RenderArgs),
     /// Render and plot the paper's Figs. 3–6 and write their metrics table.
     Figures {
-        /// Directory for fig3.png … fig6.png and metrics.md (created if missing).
+        /// Directory for fig3.png … fig6.png, metrics.md, vowels.png and vowels.md (created if
+        /// missing).
         #[arg(long, value_name = "DIR", default_value = "out/figures")]
         out: PathBuf,
     },

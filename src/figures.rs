@@ -1,7 +1,9 @@
 //! The paper's figures: Figs. 3–6 as PNGs and their measures as a Markdown table, from the
-//! cases of [`fulcrum_core::paper`] at the paper's sample rate.
+//! cases of [`fulcrum_core::paper`] at the paper's sample rate; and the vowels: the spectra
+//! of the ten vowels sung through both tracts with their formants, and a table of them.
 
 mod plot;
+mod vowels;
 
 use std::fmt;
 use std::fs;
@@ -13,6 +15,7 @@ use fulcrum_core::analysis::{CycleMetrics, cycle_metrics};
 use fulcrum_core::glottis::{ConfigError, DEFAULT_KT, DEFAULT_SM_M2};
 use fulcrum_core::paper::{self, FIG4_R, FIG5_X0_M, PAPER_FS_HZ, WAVE_SETTLE_S};
 use fulcrum_core::simulate::Run;
+use fulcrum_core::voice::VoiceError;
 
 use crate::atomic;
 use plot::{Figure, PALETTE, Panel, Series};
@@ -39,6 +42,8 @@ const FLOW_LABEL: &str = "U (cm³/s)";
 pub enum FiguresError {
     /// A case did not simulate.
     Simulation(ConfigError),
+    /// A voice of the vowels figure could not be built.
+    Voice(VoiceError),
     /// A case did not oscillate, so it has no cycles to measure or align.
     NoOscillation(String),
     /// An output could not be written.
@@ -51,6 +56,7 @@ impl fmt::Display for FiguresError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Self::Simulation(e) => write!(f, "simulation failed: {e}"),
+            Self::Voice(e) => write!(f, "vowels: {e}"),
             Self::NoOscillation(case) => write!(f, "{case}: the glottis does not oscillate"),
             Self::Output(path, why) => write!(f, "cannot write {}: {why}", path.display()),
             Self::Font(why) => f.write_str(why),
@@ -66,9 +72,15 @@ impl From<ConfigError> for FiguresError {
     }
 }
 
+impl From<VoiceError> for FiguresError {
+    fn from(e: VoiceError) -> Self {
+        Self::Voice(e)
+    }
+}
+
 /// Renders the paper's cases and writes `fig3.png` … `fig6.png` and `metrics.md` into
-/// `out_dir` (created if needed), each file appearing whole or not at all. Returns the
-/// paths written, in that order.
+/// `out_dir` (created if needed), then the vowels' `vowels.png` and `vowels.md`, each file
+/// appearing whole or not at all. Returns the paths written, in that order.
 pub fn write_figures(out_dir: &Path) -> Result<Vec<PathBuf>, FiguresError> {
     fs::create_dir_all(out_dir).map_err(|e| output_error(out_dir, &e))?;
     plot::register_embedded_font().map_err(|e| FiguresError::Font(e.to_string()))?;
@@ -85,12 +97,21 @@ pub fn write_figures(out_dir: &Path) -> Result<Vec<PathBuf>, FiguresError> {
         plot::write_png(&path, figure).map_err(|e| output_error(&path, &e))?;
         written.push(path);
     }
-    let path = out_dir.join("metrics.md");
-    let table = cases.metrics_markdown();
-    atomic::write_with(&path, |w| w.write_all(table.as_bytes()))
-        .map_err(|e| output_error(&path, &e))?;
+    written.push(write_text(out_dir, "metrics.md", &cases.metrics_markdown())?);
+    let vowels = vowels::Vowels::render()?;
+    let path = out_dir.join("vowels.png");
+    plot::write_png(&path, &vowels.figure()).map_err(|e| output_error(&path, &e))?;
     written.push(path);
+    written.push(write_text(out_dir, "vowels.md", &vowels.markdown())?);
     Ok(written)
+}
+
+/// Writes `text` to `name` in `out_dir`, atomically; returns its path.
+fn write_text(out_dir: &Path, name: &str, text: &str) -> Result<PathBuf, FiguresError> {
+    let path = out_dir.join(name);
+    atomic::write_with(&path, |w| w.write_all(text.as_bytes()))
+        .map_err(|e| output_error(&path, &e))?;
+    Ok(path)
 }
 
 fn output_error(path: &Path, e: &dyn fmt::Display) -> FiguresError {
@@ -272,7 +293,7 @@ fn x2_mm(s: &GlottalSample) -> f64 {
 }
 
 fn panel(title: &str, x_label: &str, y_label: &str, series: Vec<Series>) -> Panel {
-    Panel { title: title.into(), x_label: x_label.into(), y_label: y_label.into(), series }
+    Panel::new(title, x_label, y_label, series)
 }
 
 fn line(label: &str, colour_index: usize, points: Vec<(f64, f64)>) -> Series {
@@ -285,15 +306,16 @@ fn fig3(case: &Case) -> Figure {
     let trace = |value: fn(&GlottalSample) -> f64| case.trace(0, window, value);
     let dudt = |s: &GlottalSample| s.dudt_m3_per_s2 * L_PER_M3;
     let p = &case.run.params;
-    Figure {
-        title: format!(
-            "Fig. 3 — seesaw model: r = {}, X₀ = {} mm, X₀₁ = X₀₂ = {} mm, Ps = {} Pa",
-            p.r,
-            mm_text(p.x0_m),
-            mm_text(p.x01_m),
-            p.ps_pa
-        ),
-        panels: vec![
+    let title = format!(
+        "Fig. 3 — seesaw model: r = {}, X₀ = {} mm, X₀₁ = X₀₂ = {} mm, Ps = {} Pa",
+        p.r,
+        mm_text(p.x0_m),
+        mm_text(p.x01_m),
+        p.ps_pa
+    );
+    Figure::stacked(
+        &title,
+        vec![
             panel(
                 "(a) Glottal volume flow",
                 TIME_LABEL,
@@ -313,7 +335,7 @@ fn fig3(case: &Case) -> Figure {
                 vec![line("X₁ (entry)", 0, trace(x1_mm)), line("X₂ (exit)", 1, trace(x2_mm))],
             ),
         ],
-    }
+    )
 }
 
 /// Where the plotted window of each case of a comparison begins.
@@ -349,14 +371,14 @@ fn sweep(title: &str, cases: &[Case], start: SweepStart) -> Result<Figure, Figur
             .map(|(k, (c, &i))| line(&c.label, k, c.trace(i, window, value)))
             .collect()
     };
-    Ok(Figure {
-        title: title.into(),
-        panels: vec![
+    Ok(Figure::stacked(
+        title,
+        vec![
             panel("(a) Glottal volume flow", x_label, FLOW_LABEL, lines(flow_cm3_per_s)),
             panel("(b) Glottal entry displacement", x_label, "X₁ (mm)", lines(x1_mm)),
             panel("(c) Glottal exit displacement", x_label, "X₂ (mm)", lines(x2_mm)),
         ],
-    })
+    ))
 }
 
 #[cfg(test)]
@@ -378,15 +400,30 @@ mod tests {
         let dir = std::env::temp_dir().join(format!("fulcrum-figures-{}", std::process::id()));
         let files = write_figures(&dir).unwrap();
         let names: Vec<_> = files.iter().map(|p| p.file_name().unwrap().to_owned()).collect();
-        assert_eq!(names, ["fig3.png", "fig4.png", "fig5.png", "fig6.png", "metrics.md"]);
-        for png in &files[..4] {
+        assert_eq!(
+            names,
+            [
+                "fig3.png",
+                "fig4.png",
+                "fig5.png",
+                "fig6.png",
+                "metrics.md",
+                "vowels.png",
+                "vowels.md"
+            ]
+        );
+        let pngs = files[..4].iter().map(|p| (p, plot::SIZE_PX));
+        for (png, size) in pngs.chain([(&files[5], vowels::SIZE_PX)]) {
             let bytes = fs::read(png).unwrap();
-            assert_eq!(png_size(&bytes), plot::SIZE_PX, "{}", png.display());
+            assert_eq!(png_size(&bytes), size, "{}", png.display());
             assert!(bytes.len() > 30_000, "{} is only {} bytes", png.display(), bytes.len());
         }
         let table = fs::read_to_string(&files[4]).unwrap();
         let rows = table.lines().filter(|l| l.starts_with("| Fig.")).count();
         assert_eq!(rows, 1 + FIG4_R.len() + FIG5_X0_M.len() + 2, "{table}");
+        let table = fs::read_to_string(&files[6]).unwrap();
+        let rows = table.lines().filter(|l| l.starts_with("| ") && l.contains(" /")).count();
+        assert_eq!(rows, fulcrum_core::Vowel::ALL.len(), "{table}");
         let leftovers: Vec<_> = fs::read_dir(&dir)
             .unwrap()
             .map(|e| e.unwrap().file_name())
