@@ -6,39 +6,14 @@
 //! Golden renders live in `tests/data/golden/`; regenerate them with
 //! `FULCRUM_BLESS=1 cargo test --test vowels golden`.
 
-// The counting allocator below is the only unsafe code: a test instrument that
-// forwards to the system allocator.
-#![allow(unsafe_code)]
-
 use fulcrum_core::formant_measure::{impulse_response, resonances_hz};
 use fulcrum_core::paper;
 use fulcrum_core::tract::{LipModel, Tract, TractKind, TractParams, Tube, TubeParams};
 use fulcrum_core::vowel::{AreaFunction, Vowel, VowelData};
 
-/// Counts the allocations of each thread, to check that the audio path makes none.
-struct CountingAllocator;
+mod common;
 
-thread_local! {
-    static ALLOCATIONS: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
-}
-
-// SAFETY: every call goes unchanged to the system allocator; the wrapper only counts.
-unsafe impl std::alloc::GlobalAlloc for CountingAllocator {
-    unsafe fn alloc(&self, layout: std::alloc::Layout) -> *mut u8 {
-        ALLOCATIONS.with(|c| c.set(c.get() + 1));
-        unsafe { std::alloc::System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: std::alloc::Layout) {
-        unsafe { std::alloc::System.dealloc(ptr, layout) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: CountingAllocator = CountingAllocator;
-
-fn allocations() -> usize {
-    ALLOCATIONS.with(std::cell::Cell::get)
-}
+use common::alloc::{allocations, assert_counting};
 
 const RATES_HZ: [f64; 4] = [44_100.0, 48_000.0, 96_000.0, 192_000.0];
 
@@ -287,9 +262,7 @@ fn tract_length_moves_the_tube_formants() {
 #[test]
 fn ticking_morphing_and_length_changes_do_not_allocate() {
     let u = glottal_flow(48_000.0, 0.05);
-    let probe = allocations();
-    drop(std::hint::black_box(Vec::<u8>::with_capacity(8)));
-    assert!(allocations() > probe, "the counter must see allocations");
+    assert_counting();
     for kind in TractKind::ALL {
         let mut t = Tract::new(kind, 48_000.0, Vowel::Aa, &TractParams::default()).unwrap();
         let before = allocations();

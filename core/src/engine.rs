@@ -20,6 +20,10 @@ pub const CONTROL_SMOOTHING_S: f64 = 0.01;
 /// Extra vibrato depth at full modulation wheel, cents.
 pub const MOD_WHEEL_DEPTH_CENTS: f64 = 50.0;
 
+/// Seed of the first voice's noise; voice i has `VOICE_SEED + i`, so every render of the
+/// same events is the same.
+const VOICE_SEED: u64 = 0x5EED_0000;
+
 /// Keys remembered for mono and legato (last-note priority).
 const NOTE_STACK: usize = 16;
 
@@ -102,9 +106,8 @@ impl Engine {
     /// playable. Allocates everything it will ever use.
     pub fn new(patch: Patch, fs_hz: f64) -> Result<Self, VoiceError> {
         let patch = sanitize(patch, &Patch::default());
-        let voices = (0..MAX_VOICES)
-            .map(|i| Voice::new(&patch, fs_hz, 0x5EED_0000 + i as u64))
-            .collect::<Result<Vec<_>, _>>()?;
+        let first = Voice::new(&patch, fs_hz, VOICE_SEED)?;
+        let voices = (0..MAX_VOICES as u64).map(|i| first.with_seed(VOICE_SEED + i)).collect();
         Ok(Self {
             fs_hz,
             smoothed: Smoothed::new(&patch, fs_hz),
@@ -146,9 +149,17 @@ impl Engine {
     /// tract changes crossfade; values out of range or not finite are replaced by the
     /// last good ones. Never allocates.
     pub fn set_patch(&mut self, patch: &Patch) {
-        self.patch = sanitize(*patch, &self.patch);
+        let old = self.patch;
+        self.patch = sanitize(*patch, &old);
+        let vowels_changed = (old.vowel_a, old.vowel_b) != (self.patch.vowel_a, self.patch.vowel_b);
+        let morph = self.smoothed.morph.value();
         for v in &mut self.voices {
             v.apply(&self.patch);
+            if vowels_changed {
+                // The tracts glide to the new vowels (the morph position is smoothed
+                // separately, in `tick`).
+                v.set_morph(self.patch.vowel_a, self.patch.vowel_b, morph);
+            }
         }
         if self.patch.voices < MAX_VOICES {
             for v in &mut self.voices[self.patch.voices..] {

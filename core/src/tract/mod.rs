@@ -3,8 +3,8 @@
 //!
 //! Two tracts and a bypass, behind one type, [`Tract`]:
 //! - [`Tube`]: a Kelly-Lochbaum lossless tube, the physical model. The flow enters at the
-//!   glottis end through a constant glottal reflection; the lips are an ideal open end
-//!   or Flanagan's radiation impedance ([`LipModel`]); a small propagation loss can be
+//!   glottis end through a constant glottal reflection; the lips are Flanagan's radiation
+//!   impedance (the default) or an ideal open end ([`LipModel`]); a small propagation loss can be
 //!   added; the output is the far-field pressure `ρ/(4πr)·dU_lips/dt` of the flow out of
 //!   the lips.
 //! - [`FormantFilter`]: a cascade of resonators at Peterson & Barney's formants.
@@ -223,6 +223,11 @@ impl Bypass {
     pub fn tick(&mut self, u_m3_per_s: f64) -> f64 {
         self.radiate.tick(if u_m3_per_s.is_finite() { u_m3_per_s } else { 0.0 })
     }
+
+    /// Forgets the last flow.
+    pub fn reset(&mut self) {
+        self.radiate.reset();
+    }
 }
 
 impl Tract {
@@ -298,6 +303,15 @@ impl Tract {
                 *b = Bypass::new(fs_hz, b.radiation)?;
                 Ok(())
             }
+        }
+    }
+
+    /// Silence inside, the shape at its target. Never allocates.
+    pub fn reset(&mut self) {
+        match self {
+            Self::Tube(t) => t.reset(),
+            Self::Formant(f) => f.reset(),
+            Self::None(b) => b.reset(),
         }
     }
 

@@ -72,18 +72,20 @@ impl Differentiator {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum LipModel {
     /// An ideal open end (pressure release): reflection −1 at every frequency. The
-    /// textbook boundary of the quarter-wave resonator (Fant 1960). The default: with it
-    /// the Story (2008) area functions at their measured lengths give the formants listed
-    /// with the published tables (e.g. /ɑ/ 690/1060/3066 Hz here against 696/1068/3031,
-    /// /i/ 267/2151/3058 against 263/2111/3010, /u/ 260/746/2306 against 259/757/2264);
-    /// the piston load below lowers F2 of open vowels by a further 10–12%.
-    #[default]
+    /// textbook boundary of the quarter-wave resonator (Fant 1960). With it the Story
+    /// (2008) area functions at their measured lengths give the formants listed with the
+    /// published tables (e.g. /ɑ/ 690/1060/3066 Hz here against 696/1068/3031, /i/
+    /// 267/2151/3058 against 263/2111/3010, /u/ 260/746/2306 against 259/757/2264), but
+    /// nothing damps the upper formants: a released note rings on for a long time.
     Open,
     /// Flanagan's radiation load: the impedance of a piston in an infinite baffle as a
     /// resistance `R = 128ρc/(9π²A)` in parallel with an inertance `L = 8ρa/(3πA)`,
     /// `a = √(A/π)` (Flanagan 1972, ch. 3). Low frequencies reflect with −1 (and see an
     /// end correction of `8a/(3π) ≈ 0.85a`), high ones escape: the formants widen with
-    /// frequency as in speech. Discretised with the bilinear transform.
+    /// frequency as in speech. Discretised with the bilinear transform. The default: it
+    /// is what widens the upper formants of a real voice, and without it a released note
+    /// rings on; it lowers F2 of open vowels by 10–12% against the open end.
+    #[default]
     Radiation,
 }
 

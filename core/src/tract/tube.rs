@@ -22,11 +22,11 @@ pub const TRACT_LENGTH_RANGE_CM: (f64, f64) = (8.0, 25.0);
 /// Default glottal reflection coefficient for pressure waves. The glottis here is a flow
 /// source that does not feel the tract, so its damping is a constant (1 would be a closed
 /// glottis). A reflection r adds `B = −ln(r)·c/(2πL)` to every resonance bandwidth:
-/// 0.9 adds 34 Hz at L = 17 cm, so that with [`DEFAULT_LOSS_BANDWIDTH_HZ`] the tube's
-/// bandwidths (about 45 Hz) lie within the 37–59 Hz that the formula of Hawks & Miller
-/// (1995) gives for the first formants of the vowel table. (Pink Trombone's 0.75 would
-/// add 94 Hz.)
-pub const DEFAULT_GLOTTAL_REFLECTION: f64 = 0.9;
+/// 0.85 adds 53 Hz at L = 17 cm, so that with [`DEFAULT_LOSS_BANDWIDTH_HZ`] the first
+/// formants are about 63 Hz wide, a little above the 37–59 Hz that the formula of Hawks &
+/// Miller (1995) gives for the vowel table, and the ring of a released note dies away
+/// 90 dB within 50 ms (`tests/voice.rs`). (Pink Trombone's 0.75 would add 94 Hz.)
+pub const DEFAULT_GLOTTAL_REFLECTION: f64 = 0.85;
 
 /// Default propagation loss, expressed as the bandwidth it adds to every resonance, Hz:
 /// a small share for the wall and viscous losses of a real tract (Fant 1960), which the

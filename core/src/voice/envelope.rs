@@ -90,8 +90,9 @@ impl Envelope {
     }
 }
 
+/// `3x² − 2x³`: from 0 to 1 over 0 ≤ x ≤ 1 with zero slope at both ends.
 #[inline]
-fn smoothstep(x: f64) -> f64 {
+pub(crate) fn smoothstep(x: f64) -> f64 {
     x * x * (3.0 - 2.0 * x)
 }
 

@@ -169,8 +169,8 @@ impl Voice {
     /// A silent voice at `fs_hz` for `patch`, with noise seeded by `seed`. Allocates its
     /// tracts and its source's decimator.
     pub fn new(patch: &Patch, fs_hz: f64, seed: u64) -> Result<Self, VoiceError> {
-        let mut source = VoiceSource::new(patch.source(), fs_hz)?;
-        source.calibrate(patch.glottis.ps_pa);
+        // The source calibrates its tuning at the patch's pressure as it is built.
+        let source = VoiceSource::new(patch.source(), fs_hz)?;
         let mut tracts = Tracts::new(fs_hz, patch.vowel_a, patch.tract_length_cm)?;
         tracts.set_morph(patch.vowel_a, patch.vowel_b, patch.morph);
         let period_s = 0.01;
@@ -200,6 +200,12 @@ impl Voice {
             age: 0,
             quiet_samples: DORMANT_SAMPLES,
         })
+    }
+
+    /// A copy of this voice with its noise seeded by `seed`: what an engine builds its
+    /// voices with, since a copy is far cheaper than building and calibrating anew.
+    pub fn with_seed(&self, seed: u64) -> Self {
+        Self { noise: Noise::new(seed), ..self.clone() }
     }
 
     /// The key this voice plays or last played.
@@ -271,9 +277,7 @@ impl Voice {
         self.source.set_drive(patch.drive);
         self.source.set_quality(patch.quality);
         if patch.tract != self.tract {
-            self.previous_tract = self.tract;
-            self.tract = patch.tract;
-            self.tract_fade = 1.0;
+            self.switch_tract(patch.tract);
         }
         self.envelope.set_times(patch.attack_s, patch.release_s, self.fs_hz);
         self.pitch = OnePole::new(self.pitch.value(), patch.glide_s, self.fs_hz);
@@ -361,17 +365,36 @@ impl Voice {
         self.radiate(u)
     }
 
-    /// Feeds the flow to the tract (crossfading after a change of kind).
+    /// Starts the crossfade to `kind`. A tract that is not sounding holds whatever it
+    /// held when it was last left, so it starts again from silence, unless it is the one
+    /// still fading out (then it carries on from where it is).
+    fn switch_tract(&mut self, kind: TractKind) {
+        if kind != self.previous_tract || self.tract_fade == 0.0 {
+            self.tracts.get(kind).reset();
+        }
+        self.previous_tract = self.tract;
+        self.tract = kind;
+        self.tract_fade = 1.0;
+    }
+
+    /// Feeds the flow to the tract, crossfading after a change of kind.
+    ///
+    /// The incoming tract starts from silence, and the glottal flow has a large mean: fed
+    /// the whole flow at once, the tract would see a step and ring with it (a click 1000
+    /// times the largest step of the steady vowel with the tube). So the flow *into* the
+    /// incoming tract rises with a smoothstep over [`TRACT_CROSSFADE_S`], like the flow of
+    /// a note's attack, while the *output* of the outgoing tract, ringing on, falls with
+    /// the complementary weight.
     #[inline]
     fn radiate(&mut self, u: f64) -> f64 {
-        let out = self.tracts.get(self.tract).tick(u);
-        if self.tract_fade > 0.0 {
-            let old = self.tracts.get(self.previous_tract).tick(u);
-            let mixed = self.tract_fade * old + (1.0 - self.tract_fade) * out;
-            self.tract_fade = (self.tract_fade - 1.0 / (TRACT_CROSSFADE_S * self.fs_hz)).max(0.0);
-            return mixed;
+        if self.tract_fade == 0.0 {
+            return self.tracts.get(self.tract).tick(u);
         }
-        out
+        let incoming_share = envelope::smoothstep(1.0 - self.tract_fade);
+        let incoming = self.tracts.get(self.tract).tick(incoming_share * u);
+        let outgoing = self.tracts.get(self.previous_tract).tick(u);
+        self.tract_fade = (self.tract_fade - 1.0 / (TRACT_CROSSFADE_S * self.fs_hz)).max(0.0);
+        incoming + (1.0 - incoming_share) * outgoing
     }
 
     /// Jitter (relative pitch offset) and shimmer (pressure factor) for this sample.

@@ -118,8 +118,12 @@ impl Quality {
 }
 
 impl Default for Quality {
+    /// 4× oversampling with polyBLAMP corners: the cheapest setting that keeps the energy
+    /// between the harmonics of an 880 Hz /ɑ/ through the tube at 44.1 kHz 60 dB below
+    /// the harmonics with both models (measured by `tests/voice.rs`: about −80 dB for
+    /// the seesaw and −70 dB for the surface-wave model, against −62 and −53 dB at 2×).
     fn default() -> Self {
-        Self { oversampling: 2, blamp: true }
+        Self { oversampling: 4, blamp: true }
     }
 }
 
@@ -143,7 +147,7 @@ impl Fold {
     #[inline]
     fn step(&mut self, h_s: f64, blamp: bool) -> f64 {
         let prev = self.last;
-        let cur = self.glottis.advance(h_s);
+        let cur = self.advance_across_entry_contact(h_s);
         let mut u = cur.u_m3_per_s;
         if blamp {
             let x02 = self.glottis.params().x02_m;
@@ -162,8 +166,52 @@ impl Fold {
         core::mem::replace(&mut self.pending_u, u)
     }
 
+    /// One RK4 step of `h_s`, split at the instant the entry edge crosses the midline
+    /// (X1 = −X01) if it does within the step.
+    ///
+    /// The force of eq. (12) is discontinuous there: with the exit still closed (A2 = 0),
+    /// it jumps from 0 to S_M·Ps/kt the moment A1 opens, which happens every cycle in the
+    /// surface-wave model (its entry leads its exit). A Runge-Kutta step across a jump
+    /// of the acceleration is only first-order accurate, and its error depends on where
+    /// the jump falls between two steps: a cycle-to-cycle wobble that measured as energy
+    /// between the harmonics 48 dB below them at 880 Hz. Splitting the step at the
+    /// crossing (located by linear interpolation, then by a secant through the two
+    /// trial steps) keeps each part smooth.
+    #[inline]
+    fn advance_across_entry_contact(&mut self, h_s: f64) -> GlottalSample {
+        let x01 = self.glottis.params().x01_m;
+        let (x1, v) = self.glottis.state();
+        let before = x1 + x01;
+        // Only a step that can reach the midline needs the copy to retry from.
+        if before.abs() > 2.0 * v.abs() * h_s {
+            return self.glottis.advance(h_s);
+        }
+        let start = self.glottis.clone();
+        let cur = self.glottis.advance(h_s);
+        let after = cur.x1_m + x01;
+        if (before > 0.0) == (after > 0.0) {
+            return cur;
+        }
+        let mut d = before / (before - after);
+        // One secant refinement: where the first part of the split step actually lands.
+        self.glottis = start.clone();
+        let probe = self.glottis.advance(h_s * d).x1_m + x01;
+        if probe != 0.0 {
+            let (lo, hi) = if (probe > 0.0) == (before > 0.0) { (d, 1.0) } else { (0.0, d) };
+            let (e_lo, e_hi) = if lo == 0.0 { (before, probe) } else { (probe, after) };
+            d = (lo + (hi - lo) * e_lo / (e_lo - e_hi)).clamp(0.0, 1.0);
+            self.glottis = start;
+            self.glottis.advance(h_s * d);
+        }
+        self.glottis.advance(h_s * (1.0 - d))
+    }
+
+    /// Puts the fold at rest at X1 = `x1_m` with no pressure behind it: a voice starts
+    /// and stops with its pressure envelope at zero, and a flow held over from the last
+    /// note's pressure would be a one-sample pulse of U at the next note-on.
     fn reset_to(&mut self, x1_m: f64) {
-        // A start within ±1 cm is always accepted.
+        // 0 Pa and a start within ±1 cm are always accepted.
+        let _ = self.glottis.set_param(ParamId::Ps, 0.0);
         let _ = self.glottis.reset_to(x1_m.clamp(-0.01, 0.01));
         self.last = self.glottis.observe();
         self.pending_u = self.last.u_m3_per_s;

@@ -1,0 +1,3 @@
+//! Instruments shared by the integration tests.
+
+pub mod alloc;

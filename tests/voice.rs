@@ -1,0 +1,617 @@
+//! The playable voice (issue 4), measured from the engine's output: tuning, sustain,
+//! release, clicks, block invariance, polyphony, allocation, antialiasing, drone and the
+//! paper's drive.
+//!
+//! Every test prints what it measured; run
+//! `cargo test --test voice -- --nocapture --test-threads 1` to read the figures.
+
+use fulcrum_core::analysis::{inharmonic_db, pitch_hz, power_spectrum};
+use fulcrum_core::dsp::Noise;
+use fulcrum_core::engine::{Engine, Event};
+use fulcrum_core::glottis::{Contact, Model, ParamId};
+use fulcrum_core::tract::TractKind;
+use fulcrum_core::voice::{Drive, MAX_VOICES, Patch, Quality, VoiceMode, midi_to_hz};
+use fulcrum_core::vowel::Vowel;
+
+mod common;
+
+use common::alloc::{allocations, assert_counting};
+
+const RATES_HZ: [f64; 2] = [48_000.0, 44_100.0];
+
+/// Notes the tuning test plays (C2 to C6, the range the issue names).
+const TUNING_NOTES: [u8; 5] = [36, 48, 60, 72, 84];
+
+/// Time after note-on by which the attack has settled, s: the default attack is 40 ms,
+/// the amplitude regulator and the tuning correction settle to 1% in about seven cycles
+/// (54 ms at the lowest note), and the tube's longest ring-in is a few tens of ms.
+const SETTLED_S: f64 = 0.3;
+
+/// The largest step a click test allows, relative to the steady note: a step 50% larger
+/// than any the steady sound itself makes is a click (an audible discontinuity), while
+/// any transition that stays within the steady signal's own slew is not.
+const CLICK_RATIO: f64 = 1.5;
+
+fn patch_with(model: Model) -> Patch {
+    Patch { model, ..Patch::plain() }
+}
+
+fn engine(patch: Patch, fs_hz: f64) -> Engine {
+    Engine::new(patch, fs_hz).expect("the patch builds")
+}
+
+/// `seconds` of output, sample by sample.
+fn render(e: &mut Engine, seconds: f64) -> Vec<f64> {
+    let n = (seconds * e.sample_rate_hz()).round() as usize;
+    (0..n).map(|_| e.tick()).collect()
+}
+
+fn note_on(e: &mut Engine, key: u8) {
+    e.handle(Event::NoteOn { key, velocity: 1.0 });
+}
+
+fn cents(measured_hz: f64, expected_hz: f64) -> f64 {
+    1200.0 * (measured_hz / expected_hz).log2()
+}
+
+fn rms(x: &[f64]) -> f64 {
+    (x.iter().map(|v| v * v).sum::<f64>() / x.len() as f64).sqrt()
+}
+
+fn db(x: f64) -> f64 {
+    20.0 * x.log10()
+}
+
+/// The largest sample-to-sample step, |x[n] − x[n−1]|.
+fn max_step(x: &[f64]) -> f64 {
+    x.windows(2).map(|w| (w[1] - w[0]).abs()).fold(0.0, f64::max)
+}
+
+/// The pitch of a held note, measured from `SETTLED_S` for `seconds`.
+fn measured_pitch_hz(patch: Patch, fs_hz: f64, key: u8, seconds: f64) -> f64 {
+    let mut e = engine(patch, fs_hz);
+    note_on(&mut e, key);
+    let x = render(&mut e, SETTLED_S + seconds);
+    let f = midi_to_hz(f64::from(key));
+    let steady = &x[(SETTLED_S * fs_hz) as usize..];
+    pitch_hz(steady, fs_hz, f / 1.5, f * 1.5).expect("a pitch")
+}
+
+#[test]
+fn notes_36_to_84_sound_in_tune_with_both_models_at_both_rates() {
+    let mut worst: f64 = 0.0;
+    for fs in RATES_HZ {
+        for model in Model::ALL {
+            let errors: Vec<f64> = TUNING_NOTES
+                .iter()
+                .map(|&key| {
+                    let f = measured_pitch_hz(patch_with(model), fs, key, 0.3);
+                    cents(f, midi_to_hz(f64::from(key)))
+                })
+                .collect();
+            let row: Vec<String> = errors.iter().map(|c| format!("{c:+.2}")).collect();
+            println!(
+                "tuning {model:>6} at {fs} Hz, notes {TUNING_NOTES:?}: {} cents",
+                row.join(" ")
+            );
+            worst = errors.iter().fold(worst, |w, c| w.max(c.abs()));
+        }
+    }
+    assert!(worst <= 5.0, "tuning off by {worst:.2} cents");
+}
+
+/// Level of `x` in dB in consecutive windows of a whole number of periods of `f0_hz`
+/// (about 0.1 s each), so that the window does not beat with the waveform.
+fn window_levels_db(x: &[f64], fs_hz: f64, f0_hz: f64) -> Vec<f64> {
+    let periods = (0.1 * f0_hz).round().max(1.0);
+    let len = (periods * fs_hz / f0_hz).round() as usize;
+    x.chunks_exact(len).map(|w| db(rms(w))).collect()
+}
+
+#[test]
+fn a_held_note_keeps_its_level_from_0_3_to_10_s_with_both_models() {
+    let fs = 48_000.0;
+    let key = 57;
+    for model in Model::ALL {
+        let mut e = engine(patch_with(model), fs);
+        note_on(&mut e, key);
+        let x = render(&mut e, 10.0);
+        let levels = window_levels_db(&x[(0.3 * fs) as usize..], fs, midi_to_hz(f64::from(key)));
+        let mean = levels.iter().sum::<f64>() / levels.len() as f64;
+        let (lo, hi) = levels.iter().fold((f64::MAX, f64::MIN), |(l, h), &v| (l.min(v), h.max(v)));
+        println!(
+            "sustain {model:>6}: level {mean:.2} dBFS, {:+.3} / {:+.3} dB about the mean",
+            lo - mean,
+            hi - mean
+        );
+        assert!(hi - mean <= 0.5 && mean - lo <= 0.5, "{model}: {lo:.2} to {hi:.2} dB");
+    }
+}
+
+/// Time after note-off until the output stays below −90 dBFS, s.
+fn release_time_s(patch: Patch, fs_hz: f64) -> f64 {
+    let mut e = engine(patch, fs_hz);
+    note_on(&mut e, 48);
+    render(&mut e, 0.5);
+    e.handle(Event::NoteOff { key: 48 });
+    let tail = render(&mut e, patch.release_s + 0.5);
+    let floor = 10f64.powf(-90.0 / 20.0);
+    let last_loud = tail.iter().rposition(|v| v.abs() >= floor).map_or(0, |i| i + 1);
+    last_loud as f64 / fs_hz
+}
+
+#[test]
+fn released_notes_fall_below_minus_90_dbfs_within_the_release_plus_50_ms() {
+    let fs = 48_000.0;
+    let mut late = Vec::new();
+    for release_s in [Patch::default().release_s, 0.02, 0.5] {
+        for model in Model::ALL {
+            let patch = Patch { model, release_s, ..Patch::default() };
+            let t = release_time_s(patch, fs);
+            println!(
+                "release {model:>6}, release time {:.0} ms: below -90 dBFS after {:.1} ms",
+                release_s * 1e3,
+                t * 1e3
+            );
+            if t > release_s + 0.05 {
+                late.push(format!("{model}, release {release_s} s: {t:.3} s"));
+            }
+        }
+    }
+    assert!(late.is_empty(), "too slow: {late:?}");
+}
+
+/// The steady signal's largest step and the largest step during a transition.
+struct Click {
+    steady: f64,
+    transition: f64,
+}
+
+impl Click {
+    fn ratio(&self) -> f64 {
+        self.transition / self.steady
+    }
+}
+
+/// Largest step of a held `key` at `patch`, measured over 0.2 s once settled.
+fn steady_step(patch: Patch, fs_hz: f64, key: u8) -> f64 {
+    let mut e = engine(patch, fs_hz);
+    note_on(&mut e, key);
+    render(&mut e, SETTLED_S);
+    max_step(&render(&mut e, 0.2))
+}
+
+fn check_click(what: &str, click: &Click) {
+    println!(
+        "click at {what}: largest step {:.3e}, steady {:.3e}, ratio {:.3}",
+        click.transition,
+        click.steady,
+        click.ratio()
+    );
+    assert!(click.ratio() <= CLICK_RATIO, "{what} clicks: ratio {:.3}", click.ratio());
+}
+
+#[test]
+fn note_on_and_note_off_do_not_click() {
+    let fs = 48_000.0;
+    for model in Model::ALL {
+        let patch = Patch { model, ..Patch::default() };
+        let steady = steady_step(patch, fs, 60);
+        let mut e = engine(patch, fs);
+        note_on(&mut e, 60);
+        let attack = render(&mut e, SETTLED_S);
+        render(&mut e, 0.2);
+        e.handle(Event::NoteOff { key: 60 });
+        let release = render(&mut e, patch.release_s + 0.05);
+        check_click(&format!("{model} note-on"), &Click { steady, transition: max_step(&attack) });
+        check_click(
+            &format!("{model} note-off"),
+            &Click { steady, transition: max_step(&release) },
+        );
+    }
+}
+
+#[test]
+fn a_stolen_voice_does_not_click() {
+    let fs = 48_000.0;
+    for model in Model::ALL {
+        let patch = Patch { model, voices: 1, ..Patch::plain() };
+        let (old, new) = (55, 67);
+        let steady = steady_step(patch, fs, old).max(steady_step(patch, fs, new));
+        let mut e = engine(patch, fs);
+        e.handle(Event::NoteOn { key: old, velocity: 1.0 });
+        render(&mut e, SETTLED_S);
+        e.handle(Event::NoteOn { key: new, velocity: 0.5 });
+        let x = render(&mut e, SETTLED_S);
+        check_click(&format!("{model} voice steal"), &Click { steady, transition: max_step(&x) });
+        assert_eq!(e.voices()[0].key(), Some(new));
+    }
+}
+
+/// Plays `key` at `from`, switches to `to` with `set_patch` once settled, and returns
+/// the steady steps of both patches and the largest step after the switch.
+fn switch_click(from: Patch, to: Patch, key: u8, fs_hz: f64) -> (Click, Vec<f64>) {
+    let steady = steady_step(from, fs_hz, key).max(steady_step(to, fs_hz, key));
+    let mut e = engine(from, fs_hz);
+    note_on(&mut e, key);
+    render(&mut e, SETTLED_S);
+    e.set_patch(&to);
+    let x = render(&mut e, SETTLED_S);
+    (Click { steady, transition: max_step(&x) }, x)
+}
+
+#[test]
+fn model_switches_do_not_click() {
+    let fs = 48_000.0;
+    for (a, b) in [(Model::Seesaw, Model::SurfaceWave), (Model::SurfaceWave, Model::Seesaw)] {
+        let (click, _) = switch_click(patch_with(a), patch_with(b), 60, fs);
+        check_click(&format!("model switch {a} -> {b}"), &click);
+    }
+}
+
+#[test]
+fn vowel_switches_do_not_click_and_change_the_sound() {
+    let fs = 48_000.0;
+    for (a, b) in [(Vowel::Aa, Vowel::Iy), (Vowel::Iy, Vowel::Uw)] {
+        for tract in [TractKind::Tube, TractKind::Formant] {
+            let from = Patch { vowel_a: a, tract, ..Patch::plain() };
+            let to = Patch { vowel_a: b, ..from };
+            let (click, x) = switch_click(from, to, 55, fs);
+            check_click(&format!("vowel switch {a:?} -> {b:?} ({tract})"), &click);
+            // After the switch the sound is that of the new vowel.
+            let mut reference = engine(to, fs);
+            note_on(&mut reference, 55);
+            let want = render(&mut reference, 2.0 * SETTLED_S);
+            let tail = x.len() - (0.1 * fs) as usize..;
+            let (got_s, _) = power_spectrum(&x[tail.clone()], fs);
+            let (want_s, _) = power_spectrum(&want[want.len() - (0.1 * fs) as usize..], fs);
+            let distance = spectral_distance_db(&got_s, &want_s);
+            println!("vowel switch {a:?} -> {b:?} ({tract}): {distance:.2} dB from the new vowel");
+            assert!(distance < 3.0, "{a:?} -> {b:?}: {distance} dB");
+        }
+    }
+}
+
+/// Mean absolute difference of two power spectra, dB, over the bins within 60 dB of the
+/// peak of `b`.
+fn spectral_distance_db(a: &[f64], b: &[f64]) -> f64 {
+    // Smooth over 8 bins so that the exact harmonic phases do not matter.
+    let smooth = |s: &[f64]| s.chunks(8).map(|c| c.iter().sum::<f64>()).collect::<Vec<_>>();
+    let (a, b) = (smooth(a), smooth(b));
+    let peak = b.iter().copied().fold(0.0, f64::max);
+    let kept: Vec<f64> = a
+        .iter()
+        .zip(&b)
+        .filter(|(_, q)| **q > peak * 1e-6)
+        .map(|(p, q)| (10.0 * (p / q).log10()).abs())
+        .collect();
+    kept.iter().sum::<f64>() / kept.len() as f64
+}
+
+#[test]
+fn tract_kind_switches_do_not_click() {
+    let fs = 48_000.0;
+    for (a, b) in [
+        (TractKind::Tube, TractKind::Formant),
+        (TractKind::Formant, TractKind::Tube),
+        (TractKind::Tube, TractKind::None),
+        (TractKind::None, TractKind::Tube),
+    ] {
+        let from = Patch { tract: a, ..Patch::plain() };
+        let (click, _) = switch_click(from, Patch { tract: b, ..from }, 55, fs);
+        check_click(&format!("tract switch {a} -> {b}"), &click);
+    }
+}
+
+/// A note sequence with events at sample offsets: notes, a pedal, bends, a patch change.
+fn sequence(fs_hz: f64) -> Vec<(usize, Action)> {
+    let at = |s: f64| (s * fs_hz) as usize;
+    let mut changed = Patch { model: Model::SurfaceWave, vowel_a: Vowel::Iy, ..Patch::default() };
+    changed.glottis.k_n_per_m = 95.0;
+    vec![
+        (at(0.0), Action::Event(Event::NoteOn { key: 60, velocity: 0.8 })),
+        (at(0.0123), Action::Event(Event::NoteOn { key: 64, velocity: 0.6 })),
+        (at(0.1), Action::Event(Event::PitchBend(0.3))),
+        (at(0.15), Action::Event(Event::Sustain(true))),
+        (at(0.2), Action::Event(Event::NoteOff { key: 60 })),
+        (at(0.23), Action::Patch(Box::new(changed))),
+        (at(0.3), Action::Event(Event::NoteOn { key: 67, velocity: 1.0 })),
+        (at(0.35), Action::Event(Event::Sustain(false))),
+        (at(0.4), Action::Event(Event::ModWheel(0.7))),
+        (at(0.45), Action::Event(Event::NoteOff { key: 64 })),
+        (at(0.5), Action::Event(Event::NoteOff { key: 67 })),
+    ]
+}
+
+enum Action {
+    Event(Event),
+    Patch(Box<Patch>),
+}
+
+/// Renders `sequence` in blocks of at most `block` samples, splitting a block at each
+/// event's offset as a host does.
+fn render_in_blocks(fs_hz: f64, block: usize, seconds: f64) -> Vec<f32> {
+    let mut e = engine(Patch::default(), fs_hz);
+    let events = sequence(fs_hz);
+    let mut out = vec![0.0f32; (seconds * fs_hz) as usize];
+    let mut next = 0;
+    let mut pos = 0;
+    while pos < out.len() {
+        while next < events.len() && events[next].0 <= pos {
+            match &events[next].1 {
+                Action::Event(ev) => e.handle(*ev),
+                Action::Patch(p) => e.set_patch(p),
+            }
+            next += 1;
+        }
+        let boundary = events.get(next).map_or(out.len(), |(at, _)| (*at).min(out.len()));
+        let end = (pos + block).min(boundary.max(pos + 1)).min(out.len());
+        e.process(&mut out[pos..end]);
+        pos = end;
+    }
+    out
+}
+
+#[test]
+fn blocks_of_1_64_and_1024_samples_give_the_same_output() {
+    let fs = 48_000.0;
+    let reference = render_in_blocks(fs, 1, 0.8);
+    assert!(reference.iter().any(|v| v.abs() > 1e-3), "the sequence sounds");
+    for block in [64, 1024] {
+        let x = render_in_blocks(fs, block, 0.8);
+        let diff = x.iter().zip(&reference).map(|(a, b)| (a - b).abs()).fold(0.0f32, f32::max);
+        println!("blocks of {block} vs 1: largest difference {diff:e}");
+        assert!(diff <= 1e-6, "blocks of {block}: {diff}");
+    }
+}
+
+/// Peak power within ±2 bins of `f_hz`, relative to the median power of the band
+/// `lo_hz`–`hi_hz`, dB.
+fn peak_above_floor_db(power: &[f64], bin_hz: f64, f_hz: f64, band_hz: (f64, f64)) -> f64 {
+    let k = (f_hz / bin_hz).round() as usize;
+    let peak = power[k - 2..=k + 2].iter().copied().fold(0.0, f64::max);
+    let mut band: Vec<f64> =
+        power[(band_hz.0 / bin_hz) as usize..(band_hz.1 / bin_hz) as usize].to_vec();
+    band.sort_by(f64::total_cmp);
+    10.0 * (peak / band[band.len() / 2]).log10()
+}
+
+#[test]
+fn a_chord_of_8_notes_shows_8_fundamentals() {
+    let fs = 48_000.0;
+    // Eight adjacent semitones: every fundamental lies below the lowest second harmonic,
+    // so each peak can only be its own note's.
+    let keys: Vec<u8> = (60..68).collect();
+    let mut e = engine(Patch::plain(), fs);
+    keys.iter().for_each(|&k| note_on(&mut e, k));
+    render(&mut e, SETTLED_S);
+    assert_eq!(e.active_voices(), 8);
+    let x = render(&mut e, 0.7);
+    let (power, bin_hz) = power_spectrum(&x, fs);
+    for &k in &keys {
+        let f = midi_to_hz(f64::from(k));
+        let above = peak_above_floor_db(&power, bin_hz, f, (200.0, 2000.0));
+        println!("chord: note {k} ({f:.1} Hz) peak {above:.1} dB above the median of 0.2-2 kHz");
+        assert!(above > 40.0, "note {k}: {above:.1} dB");
+    }
+}
+
+/// Power at `f_hz` (the largest bin within ±2 bins), relative to full scale, dB.
+fn line_db(x: &[f64], fs_hz: f64, f_hz: f64) -> f64 {
+    let (power, bin_hz) = power_spectrum(x, fs_hz);
+    let k = (f_hz / bin_hz).round() as usize;
+    10.0 * power[k - 2..=k + 2].iter().copied().fold(0.0, f64::max).log10()
+}
+
+#[test]
+fn the_65th_note_steals_a_voice_cleanly() {
+    let fs = 44_100.0;
+    let patch = Patch { voices: MAX_VOICES, ..Patch::plain() };
+    let keys: Vec<u8> = (24..24 + MAX_VOICES as u8).collect();
+    // The oldest note, 24 (32.70 Hz), is stolen; 95 (1975.5 Hz) lies 13 Hz from its
+    // nearest harmonic, so the two stay apart in the spectrum.
+    let new_key = 95;
+    let mut with = engine(patch, fs);
+    keys.iter().for_each(|&k| note_on(&mut with, k));
+    let before = render(&mut with, SETTLED_S);
+    let mut without = with.clone();
+    assert_eq!(with.active_voices(), MAX_VOICES);
+    note_on(&mut with, new_key);
+    let window = 32_768.0 / fs;
+    let after = render(&mut with, SETTLED_S + window);
+    let reference = render(&mut without, SETTLED_S + window);
+    assert_eq!(with.active_voices(), MAX_VOICES);
+    assert!(with.voices().iter().any(|v| v.key() == Some(new_key)));
+    assert!(with.voices().iter().all(|v| v.key() != Some(keys[0])), "the oldest is stolen");
+    let steady = max_step(&before[before.len() / 2..]);
+    check_click("the 65th note", &Click { steady, transition: max_step(&after) });
+    // The difference of the two renders is the stolen voice alone (the new note minus
+    // the old one): its line at the new note's f0 is as strong as the note played alone.
+    let settled = (SETTLED_S * fs) as usize..;
+    let diff: Vec<f64> = after.iter().zip(&reference).map(|(a, b)| a - b).collect();
+    let mut solo = engine(patch, fs);
+    note_on(&mut solo, new_key);
+    let alone = render(&mut solo, SETTLED_S + window);
+    let f = midi_to_hz(f64::from(new_key));
+    let (stolen_db, alone_db) =
+        (line_db(&diff[settled.clone()], fs, f), line_db(&alone[settled], fs, f));
+    println!(
+        "the 65th note: its fundamental {stolen_db:.2} dB in the stolen voice, {alone_db:.2} dB alone"
+    );
+    assert!((stolen_db - alone_db).abs() < 1.0, "{stolen_db:.2} vs {alone_db:.2} dB");
+}
+
+/// A value drawn uniformly (or log-uniformly, for ranges of positive values spanning more
+/// than a decade) across `lo`–`hi`.
+fn across(noise: &mut Noise, lo: f64, hi: f64) -> f64 {
+    let u = 0.5 * (noise.uniform() + 1.0);
+    if lo > 0.0 && hi / lo > 10.0 { lo * (hi / lo).powf(u) } else { lo + (hi - lo) * u }
+}
+
+fn pick<T: Copy>(noise: &mut Noise, items: &[T]) -> T {
+    let i = (0.5 * (noise.uniform() + 1.0) * items.len() as f64) as usize;
+    items[i.min(items.len() - 1)]
+}
+
+/// A patch with every field drawn at random across its range.
+fn random_patch(noise: &mut Noise) -> Patch {
+    let mut p = Patch::default();
+    for id in ParamId::ALL {
+        let spec = id.spec();
+        p.glottis.set(id, across(noise, spec.min, spec.max)).expect("in range");
+    }
+    p.model = pick(noise, &Model::ALL);
+    p.drive = pick(noise, &[Drive::Paper, Drive::Regulated]);
+    p.quality = pick(noise, &Quality::ALL);
+    p.contact = pick(noise, &[Contact::Paper, Contact::Sealed]);
+    p.tract = pick(noise, &TractKind::ALL);
+    p.tract_length_cm = across(noise, 8.0, 25.0);
+    p.vowel_a = pick(noise, &Vowel::ALL);
+    p.vowel_b = pick(noise, &Vowel::ALL);
+    p.morph = across(noise, 0.0, 1.0);
+    p.breathiness = across(noise, 0.0, 1.0);
+    p.vibrato_rate_hz = across(noise, 0.0, 20.0);
+    p.vibrato_depth_cents = across(noise, 0.0, 200.0);
+    p.vibrato_delay_s = across(noise, 0.0, 2.0);
+    p.jitter = across(noise, 0.0, 0.05);
+    p.shimmer_db = across(noise, 0.0, 3.0);
+    p.attack_s = across(noise, 0.001, 0.5);
+    p.release_s = across(noise, 0.001, 0.5);
+    p.velocity_sensitivity = across(noise, 0.0, 1.0);
+    p.bend_range_semitones = across(noise, 0.0, 24.0);
+    p.glide_s = across(noise, 0.0, 1.0);
+    p.voices = 1 + (across(noise, 0.0, 1.0) * (MAX_VOICES - 1) as f64) as usize;
+    p.mode = pick(noise, &[VoiceMode::Poly, VoiceMode::Mono, VoiceMode::Legato]);
+    p.drone = noise.uniform() > 0.6;
+    p.gain_db = across(noise, -60.0, 24.0);
+    p
+}
+
+/// A random event: mostly notes, with pedal, bends and the wheel.
+fn random_event(noise: &mut Noise) -> Event {
+    let key = (36.0 + 48.0 * 0.5 * (noise.uniform() + 1.0)) as u8;
+    match (0.5 * (noise.uniform() + 1.0) * 10.0) as u32 {
+        0..=3 => Event::NoteOn { key, velocity: across(noise, 0.01, 1.0) },
+        4..=6 => Event::NoteOff { key },
+        7 => Event::PitchBend(noise.uniform()),
+        8 => Event::ModWheel(across(noise, 0.0, 1.0)),
+        _ => Event::Sustain(noise.uniform() > 0.0),
+    }
+}
+
+#[test]
+fn the_engine_never_allocates_under_storms_steals_and_random_automation() {
+    assert_counting();
+    let fs = 48_000.0;
+    let mut noise = Noise::new(0x0A11_0CA7);
+    let mut e = engine(Patch { voices: 4, ..Patch::default() }, fs);
+    let mut block = vec![0.0f32; 64];
+    let before = allocations();
+    for round in 0..250 {
+        // A storm of notes on few voices: every few notes steal one.
+        for _ in 0..4 {
+            e.handle(random_event(&mut noise));
+        }
+        if round % 3 == 0 {
+            e.set_patch(&random_patch(&mut noise));
+        }
+        if round % 50 == 0 {
+            e.set_patch(&Patch { voices: MAX_VOICES, ..Patch::default() });
+            (0..80).for_each(|k| e.handle(Event::NoteOn { key: 20 + k, velocity: 1.0 }));
+        }
+        if round % 97 == 0 {
+            e.handle(Event::AllNotesOff);
+        }
+        if round == 125 {
+            e.handle(Event::AllSoundOff);
+        }
+        e.process(&mut block);
+        assert!(block.iter().all(|v| v.is_finite()), "round {round}: not finite");
+    }
+    let made = allocations() - before;
+    assert_eq!(made, 0, "the engine allocated {made} times in the audio path");
+}
+
+/// The steady output of an 880 Hz (MIDI 81) /ɑ/ at 44.1 kHz.
+fn steady_880(patch: Patch) -> Vec<f64> {
+    let fs = 44_100.0;
+    let mut e = engine(patch, fs);
+    note_on(&mut e, 81);
+    render(&mut e, SETTLED_S);
+    render(&mut e, 32_768.0 / fs)
+}
+
+#[test]
+fn aliasing_of_an_880_hz_aa_at_44_1_khz() {
+    let fs = 44_100.0;
+    println!("energy away from the harmonics, 880 Hz /ɑ/ at 44.1 kHz, 50 Hz-20 kHz, dB:");
+    println!(
+        "{:>8} {:>5} {:>9} {:>9} {:>9} {:>9}",
+        "oversamp", "blamp", "seesaw", "wave", "seesaw/none", "wave/none"
+    );
+    let mut default_worst = f64::MIN;
+    for quality in Quality::ALL {
+        let mut row = Vec::new();
+        for tract in [TractKind::Tube, TractKind::None] {
+            for model in Model::ALL {
+                let x = steady_880(Patch { model, quality, tract, ..Patch::plain() });
+                let level = inharmonic_db(&x, fs, 880.0, 50.0, 20_000.0);
+                if quality == Quality::default() && tract == TractKind::Tube {
+                    default_worst = default_worst.max(level);
+                }
+                row.push(level);
+            }
+        }
+        println!(
+            "{:>8} {:>5} {:>9.1} {:>9.1} {:>9.1} {:>9.1}",
+            quality.oversampling, quality.blamp, row[0], row[1], row[2], row[3]
+        );
+    }
+    assert!(default_worst <= -60.0, "default quality: {default_worst:.1} dB");
+}
+
+#[test]
+fn in_a_drone_the_stiffness_sets_the_pitch() {
+    let fs = 48_000.0;
+    for k_n_per_m in [40.0, 80.0, 200.0, 600.0] {
+        let mut patch = Patch { drone: true, ..Patch::plain() };
+        patch.glottis.k_n_per_m = k_n_per_m;
+        let expected = (k_n_per_m / patch.glottis.m_kg).sqrt() / std::f64::consts::TAU;
+        for model in Model::ALL {
+            let mut e = engine(Patch { model, ..patch }, fs);
+            note_on(&mut e, 60);
+            let x = render(&mut e, SETTLED_S + 0.3);
+            let f = pitch_hz(&x[(SETTLED_S * fs) as usize..], fs, expected / 1.5, expected * 1.5)
+                .expect("a pitch");
+            let c = cents(f, expected);
+            println!(
+                "drone {model:>6} K = {k_n_per_m} N/m: {f:.2} Hz, {c:+.2} cents from {expected:.2}"
+            );
+            assert!(c.abs() <= 5.0, "{model}, K = {k_n_per_m}: {c:.2} cents");
+        }
+    }
+}
+
+#[test]
+fn the_paper_drive_keeps_the_seesaw_amplitude_with_b_0() {
+    let fs = 48_000.0;
+    let mut patch = Patch { drive: Drive::Paper, ..Patch::plain() };
+    patch.glottis.b_n_s_per_m = 0.0;
+    let key = 57;
+    let mut e = engine(patch, fs);
+    note_on(&mut e, key);
+    let x = render(&mut e, 3.0);
+    let levels = window_levels_db(&x[(SETTLED_S * fs) as usize..], fs, midi_to_hz(f64::from(key)));
+    let (lo, hi) = levels.iter().fold((f64::MAX, f64::MIN), |(l, h), &v| (l.min(v), h.max(v)));
+    println!("paper drive, B = 0: level {lo:.2} to {hi:.2} dBFS over 0.3-3 s");
+    assert!(hi - lo <= 0.2, "the level moved by {:.2} dB", hi - lo);
+    assert!(hi > -60.0, "the note sounds ({hi:.1} dBFS)");
+    // With B > 0 and no drive, the same start dies away.
+    patch.glottis.b_n_s_per_m = 0.02;
+    let mut e = engine(patch, fs);
+    note_on(&mut e, key);
+    let x = render(&mut e, 3.0);
+    let late = db(rms(&x[x.len() - (0.1 * fs) as usize..]));
+    println!("paper drive, B = 0.02 N·s/m: {late:.1} dBFS after 3 s");
+    assert!(late < hi - 20.0);
+}
