@@ -4,7 +4,9 @@ use std::path::PathBuf;
 
 use clap::{Parser, Subcommand};
 use fulcrum_core::glottis::{DEFAULT_X1_START_M, ParamId};
+use fulcrum_core::preset;
 use fulcrum_core::tract::{TRACT_LENGTH_RANGE_CM, TractKind};
+use fulcrum_core::voice::Patch;
 use fulcrum_core::vowel::{self, Vowel};
 use fulcrum_core::{GlottisParams, Model};
 
@@ -32,6 +34,8 @@ enum Command {
     },
     /// List the vowels with their formant targets and the sources of their data.
     Vowels,
+    /// List the factory presets.
+    Presets,
     /// Render the built-in demo into a directory and list what was made.
     Demo {
         /// Output directory (created if missing).
@@ -46,9 +50,14 @@ enum Command {
 /// from `--x1-start`, through the chosen tract; with them, the playable engine.
 #[derive(Debug, clap::Args)]
 pub struct RenderArgs {
-    /// Glottis model: `seesaw` (eq. 4) or `wave` (the surface-wave model, eq. 14).
-    #[arg(long, value_name = "seesaw|wave", default_value = "seesaw", value_parser = parse_model)]
-    pub model: Model,
+    /// Glottis model: `seesaw` (eq. 4) or `wave` (the surface-wave model, eq. 14)
+    /// [default: seesaw, or the preset's].
+    #[arg(long, value_name = "seesaw|wave", value_parser = parse_model)]
+    pub model: Option<Model>,
+    /// Start from a preset: a factory preset's name (`fulcrum presets` lists them) or a
+    /// `.fulcrum` file. Other options override its settings.
+    #[arg(long, value_name = "NAME|FILE")]
+    pub preset: Option<String>,
     /// Sample rate, Hz.
     #[arg(long, value_name = "HZ", default_value_t = 48_000.0, allow_negative_numbers = true)]
     pub fs: f64,
@@ -69,12 +78,14 @@ pub struct RenderArgs {
         conflicts_with_all = ["note", "midi"]
     )]
     pub x1_start: Option<f64>,
-    /// Vocal tract: the lossless tube, the formant filter, or none (the radiated source).
-    #[arg(long, value_name = "tube|formant|none", default_value = "tube", value_parser = parse_tract)]
-    pub tract: TractKind,
-    /// Vowel, by ARPAbet name: iy ih eh ae aa ao uh uw ah er.
-    #[arg(long, value_name = "NAME", default_value = "aa", value_parser = parse_vowel)]
-    pub vowel: Vowel,
+    /// Vocal tract: the lossless tube, the formant filter, or none (the radiated source)
+    /// [default: tube, or the preset's].
+    #[arg(long, value_name = "tube|formant|none", value_parser = parse_tract)]
+    pub tract: Option<TractKind>,
+    /// Vowel, by ARPAbet name: iy ih eh ae aa ao uh uw ah er [default: aa, or the
+    /// preset's].
+    #[arg(long, value_name = "NAME", value_parser = parse_vowel)]
+    pub vowel: Option<Vowel>,
     /// Play one MIDI note (0–127), held for --duration, then released.
     #[arg(long, value_name = "MIDI", value_parser = clap::value_parser!(u8).range(0..=127))]
     pub note: Option<u8>,
@@ -125,6 +136,48 @@ impl RenderArgs {
     pub fn x1_start_m(&self) -> f64 {
         self.x1_start.unwrap_or(DEFAULT_X1_START_M)
     }
+
+    /// The settings of the render: the preset's (or `default`), with every option that
+    /// was given applied. Warnings about an unusable preset go to stderr.
+    pub fn patch(&self, default: Patch) -> Result<Patch, String> {
+        let mut p = match &self.preset {
+            Some(name) => load_preset(name)?,
+            None => default,
+        };
+        if let Some(model) = self.model {
+            p.model = model;
+        }
+        if let Some(tract) = self.tract {
+            p.tract = tract;
+        }
+        if let Some(vowel) = self.vowel {
+            p.vowel_a = vowel;
+            p.morph = 0.0;
+        }
+        p.glottis = self.glottis_params(p.glottis)?;
+        if let Some(cm) = self.tract_length_cm() {
+            p.tract_length_cm = cm;
+        }
+        Ok(p)
+    }
+}
+
+/// A factory preset by name, or a preset file (a name with a `/` or ending in
+/// `.fulcrum`). A file that is not a usable preset gives the defaults with a warning.
+fn load_preset(name: &str) -> Result<Patch, String> {
+    if name.contains('/') || name.ends_with(".fulcrum") {
+        let text = std::fs::read_to_string(name)
+            .map_err(|e| format!("cannot read preset `{name}`: {e}"))?;
+        let loaded = preset::load(&text);
+        for w in &loaded.warnings {
+            eprintln!("fulcrum: warning: preset `{name}`: {w}");
+        }
+        return Ok(loaded.preset.patch);
+    }
+    preset::find(name).map(|f| f.preset.patch).ok_or_else(|| {
+        let names: Vec<&str> = preset::factory().iter().map(|f| f.id).collect();
+        format!("unknown preset `{name}` (expected one of {}, or a .fulcrum file)", names.join(" "))
+    })
 }
 
 fn parse_tract(s: &str) -> Result<TractKind, String> {
@@ -188,6 +241,12 @@ pub fn run(cli: Cli) -> Result<(), String> {
             Ok(())
         }
         Command::Vowels => print_vowels(),
+        Command::Presets => {
+            for f in preset::factory() {
+                println!("{:<8} {}", f.id, f.preset.name);
+            }
+            Ok(())
+        }
         Command::Demo { out } => demo::run(&out),
     }
 }

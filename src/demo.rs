@@ -9,7 +9,8 @@ use fulcrum_core::tract::TractKind;
 use fulcrum_core::vowel::Vowel;
 
 use crate::cli::RenderArgs;
-use crate::{figures, midi, render};
+use crate::{figures, render};
+use fulcrum::midi;
 
 /// The demo phrase, a standard MIDI file written by `assets/demo/make_phrase.py`.
 const PHRASE: &[u8] = include_bytes!("../assets/demo/phrase.mid");
@@ -19,13 +20,14 @@ const FIG3_DURATION_S: f64 = 2.0;
 
 fn args(wav: &Path) -> RenderArgs {
     RenderArgs {
-        model: Model::Seesaw,
+        model: Some(Model::Seesaw),
+        preset: None,
         fs: 48_000.0,
         duration: FIG3_DURATION_S,
         params: Vec::new(),
         x1_start: None,
-        tract: TractKind::Tube,
-        vowel: Vowel::Aa,
+        tract: Some(TractKind::Tube),
+        vowel: Some(Vowel::Aa),
         note: None,
         velocity: 100,
         midi: None,

@@ -7,7 +7,6 @@ mod atomic;
 mod cli;
 mod demo;
 mod figures;
-mod midi;
 mod render;
 
 use std::process::ExitCode;

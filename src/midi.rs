@@ -17,8 +17,9 @@ pub struct TimedEvent {
 const DEFAULT_MICROS_PER_BEAT: f64 = 500_000.0;
 
 /// The events of a standard MIDI file, in time order. Channels are merged (Fulcrum is one
-/// instrument); controllers 1 (modulation), 64 (sustain), 120 (all sound off) and 123
-/// (all notes off), pitch bend, note-on and note-off are kept, everything else is ignored.
+/// instrument); controllers 1 (modulation), 64 (sustain), 120 (all sound off), 121 (reset
+/// all controllers) and 123 (all notes off), pitch bend, note-on and note-off are kept,
+/// everything else is ignored.
 pub fn read_events(bytes: &[u8]) -> Result<Vec<TimedEvent>, String> {
     let smf = Smf::parse(bytes).map_err(|e| format!("not a standard MIDI file: {e}"))?;
     // (tick, track, index) keeps the file's order for events at the same tick.
@@ -70,6 +71,7 @@ fn engine_event(message: MidiMessage) -> Option<Event> {
                 1 => Event::ModWheel(v),
                 64 => Event::Sustain(value.as_int() >= 64),
                 120 => Event::AllSoundOff,
+                121 => Event::ResetControllers,
                 123 => Event::AllNotesOff,
                 _ => return None,
             }

@@ -14,7 +14,7 @@ use fulcrum_core::{GlottalSample, Glottis, GlottisParams};
 
 use crate::atomic::AtomicFile;
 use crate::cli::RenderArgs;
-use crate::midi::{self, TimedEvent};
+use fulcrum::midi::{self, TimedEvent};
 
 /// Header of the `--trace` CSV; columns in SI units (s, m, m, m², m², m³/s, m³/s²).
 pub const TRACE_HEADER: &str = "t,x1,x2,a1,a2,u,dudt";
@@ -138,45 +138,43 @@ pub fn run(args: &RenderArgs) -> Result<String, String> {
 /// Renders `events` with the engine (or, for `None`, the bare model) into the outputs of
 /// `args`; returns a one-line summary.
 pub fn render(args: &RenderArgs, events: Option<&[TimedEvent]>) -> Result<String, String> {
+    // The bare model starts from the paper's Fig. 3 case, the engine from the voice.
+    let patch = match events {
+        Some(_) => args.patch(Patch::default())?,
+        None => args.patch(Patch { glottis: GlottisParams::fig3(), ..Patch::default() })?,
+    };
     let run = Run {
-        model: args.model,
-        params: args.glottis_params(GlottisParams::fig3())?,
+        model: patch.model,
+        params: patch.glottis,
         fs_hz: args.fs,
         x1_start_m: args.x1_start_m(),
     };
     let n = run.samples_in(args.duration).map_err(|e| e.to_string())?;
     let mut outputs = Outputs::open(args.trace.as_deref(), args.wav.as_deref(), args.fs)?;
     let (rendered, what) = match events {
-        Some(events) => (render_performance(args, events, &mut outputs)?, "engine"),
-        None => (render_bare(args, &run, n, &mut outputs)?, "bare model"),
+        Some(events) => (render_performance(&patch, args.fs, events, &mut outputs)?, "engine"),
+        None => (render_bare(&patch, &run, n, &mut outputs)?, "bare model"),
     };
     let written = outputs.finish()?;
     let outputs = if written.is_empty() { "no output file".to_owned() } else { written.join(", ") };
     Ok(format!(
         "rendered {:.3} s ({what}: {} model, {} tract, vowel {}) at {} Hz: {outputs}",
         rendered as f64 / args.fs,
-        args.model,
-        args.tract,
-        args.vowel,
+        patch.model,
+        patch.tract,
+        patch.vowel_a,
         args.fs,
     ))
 }
 
 /// The paper's model from its explicit start, through the chosen tract.
-fn render_bare(
-    args: &RenderArgs,
-    run: &Run,
-    n: usize,
-    outputs: &mut Outputs,
-) -> Result<usize, String> {
+fn render_bare(patch: &Patch, run: &Run, n: usize, outputs: &mut Outputs) -> Result<usize, String> {
     let mut glottis = Glottis::new(run.model, run.params, run.fs_hz, run.x1_start_m)
         .map_err(|e| e.to_string())?;
     let mut params = TractParams::default();
-    if let Some(cm) = args.tract_length_cm() {
-        params.tube.tract_length_cm = cm;
-    }
+    params.tube.tract_length_cm = patch.tract_length_cm;
     let mut tract =
-        Tract::new(args.tract, run.fs_hz, args.vowel, &params).map_err(|e| e.to_string())?;
+        Tract::new(patch.tract, run.fs_hz, patch.vowel_a, &params).map_err(|e| e.to_string())?;
     for k in 1..=n {
         let s = glottis.tick();
         outputs.state(k as f64 / run.fs_hz, &s)?;
@@ -185,23 +183,15 @@ fn render_bare(
     Ok(n)
 }
 
-/// The playable engine, with the instrument's voice and every `--param` applied, playing
-/// `events`, and running on until the last release has died away.
+/// The playable engine with `patch`, playing `events`, and running on until the last
+/// release has died away.
 fn render_performance(
-    args: &RenderArgs,
+    patch: &Patch,
+    fs: f64,
     events: &[TimedEvent],
     outputs: &mut Outputs,
 ) -> Result<usize, String> {
-    let mut patch = Patch::default();
-    patch.model = args.model;
-    patch.tract = args.tract;
-    patch.vowel_a = args.vowel;
-    patch.glottis = args.glottis_params(patch.glottis)?;
-    if let Some(cm) = args.tract_length_cm() {
-        patch.tract_length_cm = cm;
-    }
-    let fs = args.fs;
-    let mut engine = Engine::new(patch, fs).map_err(|e| e.to_string())?;
+    let mut engine = Engine::new(*patch, fs).map_err(|e| e.to_string())?;
     let last_event_s = events.iter().map(|e| e.time_s).fold(0.0, f64::max);
     let end_of_events = (last_event_s * fs).round() as usize;
     let longest = end_of_events + ((patch.release_s + TAIL_MAX_S) * fs) as usize;

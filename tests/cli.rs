@@ -273,3 +273,57 @@ fn bad_performance_input_is_one_line_exit_2_and_no_file() {
     assert_rejected(&["render", "--vowel", "oo", "--wav", "WAV"], "oo");
     assert_rejected(&["render", "--param", "tract_length_cm=3", "--wav", "WAV"], "tract_length_cm");
 }
+
+#[test]
+fn presets_are_listed_and_render() {
+    let out = fulcrum(&["presets"]);
+    assert!(out.status.success());
+    let list = String::from_utf8_lossy(&out.stdout);
+    let ids: Vec<&str> = list.lines().filter_map(|l| l.split_whitespace().next()).collect();
+    assert!(ids.len() >= 6, "{list}");
+    let dir = scratch("preset");
+    for id in &ids {
+        let wav = dir.join(format!("{id}.wav"));
+        let out = fulcrum(&[
+            "render",
+            "--preset",
+            id,
+            "--note",
+            "50",
+            "--duration",
+            "0.2",
+            "--wav",
+            s(&wav),
+        ]);
+        assert!(out.status.success(), "{id}: {}", String::from_utf8_lossy(&out.stderr));
+        let mut r = hound::WavReader::open(&wav).unwrap();
+        let peak = r.samples::<f32>().map(Result::unwrap).fold(0.0f32, |m, v| m.max(v.abs()));
+        assert!(peak > 1e-3 && peak < 16.0, "{id}: peak {peak}");
+    }
+}
+
+#[test]
+fn a_corrupt_preset_file_gives_the_defaults_with_a_warning() {
+    let dir = scratch("corrupt-preset");
+    let bad = dir.join("bad.fulcrum");
+    std::fs::write(&bad, "format = 99\nglottis.k = banana\n").unwrap();
+    let wav = dir.join("a.wav");
+    let out = fulcrum(&[
+        "render",
+        "--preset",
+        s(&bad),
+        "--note",
+        "50",
+        "--duration",
+        "0.1",
+        "--wav",
+        s(&wav),
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("warning"), "{stderr}");
+    assert!(wav.exists());
+    assert_rejected(&["render", "--preset", "no-such-preset", "--wav", "WAV"], "no-such-preset");
+    let missing = dir.join("missing.fulcrum");
+    assert_rejected(&["render", "--preset", s(&missing), "--wav", "WAV"], "missing.fulcrum");
+}

@@ -10,7 +10,8 @@ use crate::dsp::OnePole;
 use crate::glottis::{GlottisParams, ParamId};
 use crate::tract::TRACT_LENGTH_RANGE_CM;
 use crate::voice::{
-    MAX_VOICES, OUTPUT_FULL_SCALE_PA, Patch, Stage, Voice, VoiceControls, VoiceError, VoiceMode,
+    MAX_VOICES, OUTPUT_FULL_SCALE_PA, OUTPUT_LIMIT, Patch, Stage, Voice, VoiceControls, VoiceError,
+    VoiceMode,
 };
 
 /// Time constant of the smoothing of every continuous control, s: long enough that a
@@ -52,6 +53,9 @@ pub enum Event {
     AllNotesOff,
     /// Silences every voice at once.
     AllSoundOff,
+    /// Pitch bend to the middle, modulation wheel to 0, sustain pedal up (MIDI's "reset
+    /// all controllers").
+    ResetControllers,
 }
 
 /// Smoothed copies of the continuous controls.
@@ -64,6 +68,12 @@ struct Smoothed {
     gain: OnePole,
     bend: OnePole,
     mod_wheel: OnePole,
+    /// The fold's parameters as smoothed on the last sample.
+    glottis_now: GlottisParams,
+    /// Whether the last step of the glottis smoothers moved none of them: the same step
+    /// with the same targets would not move them either, so it is skipped until the patch
+    /// changes.
+    glottis_settled: bool,
 }
 
 impl Smoothed {
@@ -77,6 +87,8 @@ impl Smoothed {
             gain: pole(db_to_gain(patch.gain_db)),
             bend: pole(0.0),
             mod_wheel: pole(0.0),
+            glottis_now: patch.glottis,
+            glottis_settled: false,
         }
     }
 }
@@ -151,6 +163,9 @@ impl Engine {
     pub fn set_patch(&mut self, patch: &Patch) {
         let old = self.patch;
         self.patch = sanitize(*patch, &old);
+        if self.patch.glottis != old.glottis {
+            self.smoothed.glottis_settled = false;
+        }
         let vowels_changed = (old.vowel_a, old.vowel_b) != (self.patch.vowel_a, self.patch.vowel_b);
         let morph = self.smoothed.morph.value();
         for v in &mut self.voices {
@@ -191,6 +206,11 @@ impl Engine {
                 self.stack_len = 0;
                 self.sustained = [false; 128];
                 self.voices.iter_mut().for_each(Voice::kill);
+            }
+            Event::ResetControllers => {
+                self.bend = 0.0;
+                self.mod_wheel = 0.0;
+                self.handle(Event::Sustain(false));
             }
         }
     }
@@ -298,18 +318,25 @@ impl Engine {
         }
     }
 
-    /// One output sample, full scale = [`OUTPUT_FULL_SCALE_PA`] at the listener.
+    /// The controls of the next sample: every smoother steps once.
     #[inline]
-    pub fn tick(&mut self) -> f64 {
+    fn next_controls(&mut self) -> SampleControls {
         let s = &mut self.smoothed;
         let p = &self.patch;
-        let mut glottis = GlottisParams::fig3();
-        for (pole, id) in s.glottis.iter_mut().zip(ParamId::ALL) {
-            // Smoothed between two valid values, a value stays valid.
-            let _ = glottis.set(id, pole.next(p.glottis.get(id)));
+        if !s.glottis_settled {
+            let mut glottis = GlottisParams::fig3();
+            let mut moved = false;
+            for (pole, id) in s.glottis.iter_mut().zip(ParamId::ALL) {
+                let before = pole.value();
+                // Smoothed between two valid values, a value stays valid.
+                let _ = glottis.set(id, pole.next(p.glottis.get(id)));
+                moved |= pole.value() != before;
+            }
+            s.glottis_now = glottis;
+            s.glottis_settled = !moved;
         }
-        let controls = VoiceControls {
-            glottis,
+        let voice = VoiceControls {
+            glottis: s.glottis_now,
             bend_semitones: s.bend.next(self.bend) * p.bend_range_semitones,
             mod_depth_cents: s.mod_wheel.next(self.mod_wheel) * MOD_WHEEL_DEPTH_CENTS,
             breathiness: s.breathiness.next(p.breathiness),
@@ -321,24 +348,112 @@ impl Engine {
         let length_moved = (length - self.last_length_cm).abs() > 1e-6;
         self.last_morph = morph;
         self.last_length_cm = length;
+        SampleControls {
+            voice,
+            morph: morph_moved.then_some(morph),
+            length_cm: length_moved.then_some(length),
+            gain,
+        }
+    }
 
+    /// One output sample, full scale = [`OUTPUT_FULL_SCALE_PA`] at the listener.
+    #[inline]
+    pub fn tick(&mut self) -> f64 {
+        let c = self.next_controls();
+        let p = &self.patch;
         let mut out_pa = 0.0;
         for v in &mut self.voices {
-            if morph_moved {
-                v.set_morph(p.vowel_a, p.vowel_b, morph);
-            }
-            if length_moved {
-                v.set_tract_length_cm(length);
-            }
-            out_pa += v.tick(p, &controls);
+            c.apply_tract_moves(v, p);
+            out_pa += v.tick(p, &c.voice);
         }
-        gain * out_pa / OUTPUT_FULL_SCALE_PA
+        output_sample(c.gain, out_pa)
     }
 
     /// Fills `out` with the next samples. Never allocates, locks or panics.
+    ///
+    /// The same output as [`tick`](Self::tick) sample by sample, bit for bit, computed
+    /// voice by voice over chunks of [`CHUNK`] samples: each voice's state stays in cache
+    /// for a whole chunk, and a sleeping voice is skipped once per chunk instead of being
+    /// visited on every sample.
     pub fn process(&mut self, out: &mut [f32]) {
-        for o in out {
-            *o = self.tick() as f32;
+        let mut controls = [SampleControls::default(); CHUNK];
+        for chunk in out.chunks_mut(CHUNK) {
+            let n = chunk.len();
+            let mut tract_moves = false;
+            for c in &mut controls[..n] {
+                *c = self.next_controls();
+                tract_moves |= c.morph.is_some() || c.length_cm.is_some();
+            }
+            let controls = &controls[..n];
+            let p = &self.patch;
+            let mut out_pa = [0.0; CHUNK];
+            for v in &mut self.voices {
+                if v.is_asleep() {
+                    // A sleeping voice stays asleep until an event, and events come
+                    // between calls; only the tract's moves reach it.
+                    if tract_moves {
+                        controls.iter().for_each(|c| c.apply_tract_moves(v, p));
+                    }
+                    continue;
+                }
+                for (c, o) in controls.iter().zip(&mut out_pa) {
+                    c.apply_tract_moves(v, p);
+                    *o += v.tick(p, &c.voice);
+                }
+            }
+            for ((o, c), y) in chunk.iter_mut().zip(controls).zip(out_pa) {
+                *o = output_sample(c.gain, y) as f32;
+            }
+        }
+    }
+}
+
+/// The engine's output for the voices' sum `out_pa` at `gain`: full scale is
+/// [`OUTPUT_FULL_SCALE_PA`], limited to ±[`OUTPUT_LIMIT`]. Shared by [`Engine::tick`] and
+/// [`Engine::process`] so that both give the same samples.
+#[inline]
+fn output_sample(gain: f64, out_pa: f64) -> f64 {
+    (gain * out_pa / OUTPUT_FULL_SCALE_PA).clamp(-OUTPUT_LIMIT, OUTPUT_LIMIT)
+}
+
+/// Samples per chunk of [`Engine::process`].
+const CHUNK: usize = 64;
+
+/// What every voice reads on one sample.
+#[derive(Clone, Copy, Debug)]
+struct SampleControls {
+    voice: VoiceControls,
+    /// The vowel morph, if it moved on this sample.
+    morph: Option<f64>,
+    /// The tract length, cm, if it moved on this sample.
+    length_cm: Option<f64>,
+    gain: f64,
+}
+
+impl Default for SampleControls {
+    fn default() -> Self {
+        Self {
+            voice: VoiceControls {
+                glottis: GlottisParams::fig3(),
+                bend_semitones: 0.0,
+                mod_depth_cents: 0.0,
+                breathiness: 0.0,
+            },
+            morph: None,
+            length_cm: None,
+            gain: 1.0,
+        }
+    }
+}
+
+impl SampleControls {
+    #[inline]
+    fn apply_tract_moves(&self, v: &mut Voice, p: &Patch) {
+        if let Some(morph) = self.morph {
+            v.set_morph(p.vowel_a, p.vowel_b, morph);
+        }
+        if let Some(length) = self.length_cm {
+            v.set_tract_length_cm(length);
         }
     }
 }

@@ -10,6 +10,7 @@ pub mod engine;
 pub mod formant_measure;
 pub mod glottis;
 pub mod paper;
+pub mod preset;
 pub mod simulate;
 pub mod tract;
 pub mod voice;

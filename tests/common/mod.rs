@@ -1,3 +1,5 @@
-//! Instruments shared by the integration tests.
+//! Instruments shared by the integration tests. Each test binary uses a part of them.
+#![allow(dead_code)]
 
 pub mod alloc;
+pub mod random;

@@ -13,11 +13,24 @@ const TAPS_PER_FACTOR: usize = 48;
 /// transition band above.
 const CUTOFF_PER_OUTPUT_RATE: f64 = 0.45;
 
+/// Accumulators of the dot product: independent partial sums that the compiler keeps in
+/// SIMD registers (a single running sum would be one long chain of dependent additions).
+const LANES: usize = 8;
+
 /// Down-sampler by an integer factor. Allocates only in [`Decimator::new`].
+///
+/// The history is kept twice over (each sample is written at `pos` and `pos + len`), so
+/// the newest `len` samples always lie in one contiguous slice and the output is one dot
+/// product with the taps, summed in [`LANES`] partial sums. The taps are padded with
+/// zeros to a multiple of [`LANES`]. Against a single running sum in tap order, this
+/// changes the output only by the rounding of the sum (about 1e−16 of it).
 #[derive(Clone, Debug)]
 pub struct Decimator {
+    /// Taps, oldest sample first, zero-padded to a multiple of [`LANES`].
     taps: Vec<f64>,
+    /// Two copies of the last `taps.len()` inputs.
     ring: Vec<f64>,
+    /// Where the next input goes (0 ≤ pos < taps.len()).
     pos: usize,
 }
 
@@ -42,25 +55,37 @@ impl Decimator {
             .collect();
         let sum: f64 = taps.iter().sum();
         taps.iter_mut().for_each(|t| *t /= sum);
-        Self { taps, ring: vec![0.0; len], pos: 0 }
+        // Leading zeros: they meet the oldest samples of the padded history.
+        let padded = len.div_ceil(LANES) * LANES;
+        let mut padded_taps = vec![0.0; padded - len];
+        padded_taps.extend_from_slice(&taps);
+        Self { taps: padded_taps, ring: vec![0.0; 2 * padded], pos: 0 }
     }
 
     /// Feeds one input sample.
     #[inline]
     pub fn push(&mut self, x: f64) {
+        let len = self.taps.len();
         self.ring[self.pos] = x;
-        self.pos = if self.pos + 1 == self.ring.len() { 0 } else { self.pos + 1 };
+        self.ring[self.pos + len] = x;
+        self.pos = if self.pos + 1 == len { 0 } else { self.pos + 1 };
     }
 
     /// The filtered signal at the newest input sample.
     #[inline]
     pub fn output(&self) -> f64 {
-        let (newer, older) = self.ring.split_at(self.pos);
-        // ring[pos] is the oldest sample; the FIR is symmetric, so orientation is moot.
-        let n = older.len();
-        let a: f64 = older.iter().zip(&self.taps[..n]).map(|(x, h)| x * h).sum();
-        let b: f64 = newer.iter().zip(&self.taps[n..]).map(|(x, h)| x * h).sum();
-        a + b
+        let len = self.taps.len();
+        // Oldest to newest: ring[pos] is the oldest sample (the FIR is symmetric).
+        let history = &self.ring[self.pos..self.pos + len];
+        let mut acc = [0.0; LANES];
+        for (x, h) in history.chunks_exact(LANES).zip(self.taps.chunks_exact(LANES)) {
+            for k in 0..LANES {
+                acc[k] += x[k] * h[k];
+            }
+        }
+        let (a, b) = acc.split_at(LANES / 2);
+        let quad: [f64; LANES / 2] = core::array::from_fn(|k| a[k] + b[k]);
+        (quad[0] + quad[2]) + (quad[1] + quad[3])
     }
 
     /// Clears the history.
@@ -93,7 +118,7 @@ mod tests {
     fn gain(d: &mut Decimator, factor: usize, f_per_input: f64) -> f64 {
         d.clear();
         let w = 2.0 * std::f64::consts::PI * f_per_input;
-        let delay = (d.taps.len() / 2) as f64;
+        let delay = (TAPS_PER_FACTOR * factor / 2) as f64;
         let (mut s, mut c, mut count) = (0.0, 0.0, 0.0);
         for i in 0..20_000 * factor {
             d.push((w * i as f64).sin());

@@ -42,6 +42,12 @@ pub(crate) struct Aero {
     pub force_n: f64,
     /// sqrt(2·Ps/(kt·ρ)), m/s: the particle velocity of eq. (13).
     pub flow_velocity_m_per_s: f64,
+    /// 1/M, 1/kg.
+    pub inv_m_per_kg: f64,
+    /// B/M, 1/s.
+    pub b_per_m_per_s: f64,
+    /// K/M, 1/s².
+    pub k_per_m_per_s2: f64,
 }
 
 impl Aero {
@@ -58,7 +64,18 @@ impl Aero {
             a2_contact_m2: leak * 2.0 * p.l_m * p.x02_m,
             force_n: p.sm_m2 * p.ps_pa / p.kt,
             flow_velocity_m_per_s: (2.0 * p.ps_pa / (p.kt * p.rho_kg_per_m3)).sqrt(),
+            inv_m_per_kg: 1.0 / p.m_kg,
+            b_per_m_per_s: p.b_n_s_per_m / p.m_kg,
+            k_per_m_per_s2: p.k_n_per_m / p.m_kg,
         }
+    }
+
+    /// Recomputes what depends on Ps alone (the same expressions as [`Aero::new`], so the
+    /// result is identical to building anew).
+    #[inline]
+    pub(crate) fn set_pressure(&mut self, p: &GlottisParams) {
+        self.force_n = p.sm_m2 * p.ps_pa / p.kt;
+        self.flow_velocity_m_per_s = (2.0 * p.ps_pa / (p.kt * p.rho_kg_per_m3)).sqrt();
     }
 
     /// Eq. (5)₁: the entry area A1 for an entry displacement X1, m².

@@ -201,14 +201,34 @@ impl Glottis {
     }
 
     /// Sets one parameter (checked; unchanged on error). Never allocates.
+    ///
+    /// Setting a parameter to the value it has costs one comparison, and a new Ps updates
+    /// only the two aerodynamic constants that depend on it, so a voice may set Ps on
+    /// every sample.
+    #[inline]
     pub fn set_param(&mut self, id: ParamId, value: f64) -> Result<(), ParamError> {
+        if self.params.get(id) == value {
+            return Ok(());
+        }
         self.params.set(id, value)?;
-        self.aero = Aero::new(&self.params, self.contact);
+        if id == ParamId::Ps {
+            self.aero.set_pressure(&self.params);
+        } else {
+            self.aero = Aero::new(&self.params, self.contact);
+        }
         Ok(())
     }
 
     /// Replaces every parameter (checked; unchanged on error). Never allocates.
+    ///
+    /// Parameters equal to those in use but for Ps cost what [`set_param`](Self::set_param)
+    /// of Ps does; equal ones, a comparison.
+    #[inline]
     pub fn set_params(&mut self, params: GlottisParams) -> Result<(), ParamError> {
+        let same_but_ps = GlottisParams { ps_pa: self.params.ps_pa, ..params };
+        if same_but_ps == self.params {
+            return self.set_param(ParamId::Ps, params.ps_pa);
+        }
         params.validate()?;
         self.params = params;
         self.aero = Aero::new(&params, self.contact);
@@ -261,9 +281,12 @@ impl Glottis {
         let x2_m = self.exit_m(x1_m, v_m_per_s);
         let force_n =
             self.aero.force_n(self.aero.entry_area_m2(x1_m), self.aero.exit_area_m2(x2_m));
-        let p = &self.params;
-        (force_n - p.b_n_s_per_m * v_m_per_s - p.k_n_per_m * x1_m) / p.m_kg
-            + self.drive_per_s * v_m_per_s
+        // (F_M − B·Ẋ1 − K·X1)/M + γ·Ẋ1 with 1/M, B/M and K/M computed once per parameter
+        // set: no division but eq. (12)'s on the path of each RK4 stage.
+        let a = &self.aero;
+        force_n * a.inv_m_per_kg
+            - (a.b_per_m_per_s - self.drive_per_s) * v_m_per_s
+            - a.k_per_m_per_s2 * x1_m
     }
 
     /// Advances one sample with classic RK4 and returns the new state.

@@ -121,6 +121,10 @@ pub struct Tube {
     fwd: Vec<f64>,
     /// Left-going wave arriving at the glottis end of each section.
     bwd: Vec<f64>,
+    /// The next step's `fwd` and `bwd`: every junction reads only the previous step's
+    /// waves, so writing the new ones apart lets the junctions run in SIMD lanes.
+    fwd_next: Vec<f64>,
+    bwd_next: Vec<f64>,
     area: Vec<f64>,
     target: Vec<f64>,
     /// Reflection `k[j]` and transmission `t[j]` of the junction between sections
@@ -133,7 +137,8 @@ pub struct Tube {
     beta: f64,
     loss_gain: f64,
     inject: f64,
-    sqrt_z_last: f64,
+    /// 1/√Z0 of the last section.
+    inv_sqrt_z_last: f64,
     shape_a: Vec<f64>,
     shape_b: Vec<f64>,
     morph: f64,
@@ -167,6 +172,8 @@ impl Tube {
             frac: 0.0,
             fwd: zeros(),
             bwd: zeros(),
+            fwd_next: zeros(),
+            bwd_next: zeros(),
             area: zeros(),
             target: zeros(),
             k: zeros(),
@@ -177,7 +184,7 @@ impl Tube {
             beta: smoothing_coefficient(SMOOTHING_TIME_S, rate_hz),
             loss_gain: (-core::f64::consts::PI * params.loss_bandwidth_hz / rate_hz).exp(),
             inject: 0.0,
-            sqrt_z_last: 1.0,
+            inv_sqrt_z_last: 1.0,
             shape_a: shape_buf(),
             shape_b: shape_buf(),
             morph: 0.0,
@@ -243,6 +250,8 @@ impl Tube {
             for i in self.n..self.fwd.len() {
                 self.fwd[i] = 0.0;
                 self.bwd[i] = 0.0;
+                self.fwd_next[i] = 0.0;
+                self.bwd_next[i] = 0.0;
             }
             self.snap();
         }
@@ -282,8 +291,9 @@ impl Tube {
 
     /// Silence inside; the shape jumps to its target.
     pub fn reset(&mut self) {
-        self.fwd.iter_mut().for_each(|x| *x = 0.0);
-        self.bwd.iter_mut().for_each(|x| *x = 0.0);
+        for buf in [&mut self.fwd, &mut self.bwd, &mut self.fwd_next, &mut self.bwd_next] {
+            buf.iter_mut().for_each(|x| *x = 0.0);
+        }
         self.lips.reset();
         self.radiate.reset();
         self.glottis_in_prev = 0.0;
@@ -326,30 +336,35 @@ impl Tube {
         let n = self.n;
         let g = self.loss_gain;
         let rg = self.params.glottal_reflection;
-        let (fwd, bwd) = (&mut self.fwd[..n], &mut self.bwd[..n]);
-        let (k, t) = (&self.k[..n], &self.t[..n]);
+        let (fwd, bwd) = (&self.fwd[..n], &self.bwd[..n]);
+        let (fwd_next, bwd_next) = (&mut self.fwd_next[..n], &mut self.bwd_next[..n]);
         // The extra `frac` of a section at the glottis end: a linearly interpolated delay
         // each way between the glottis and the first junction.
         let phi = self.frac;
         let arriving_glottis = (1.0 - phi) * bwd[0] + phi * self.glottis_in_prev;
         self.glottis_in_prev = bwd[0];
         let leaving = rg * arriving_glottis + self.inject * u;
-        let mut prev = fwd[0];
-        fwd[0] = g * ((1.0 - phi) * leaving + phi * self.glottis_out_prev);
+        fwd_next[0] = g * ((1.0 - phi) * leaving + phi * self.glottis_out_prev);
         self.glottis_out_prev = leaving;
-        for j in 1..n {
-            let (f_old, b_old) = (fwd[j], bwd[j]);
-            fwd[j] = g * (t[j] * prev - k[j] * b_old);
-            bwd[j - 1] = g * (k[j] * prev + t[j] * b_old);
-            prev = f_old;
+        // Junction j (between sections j − 1 and j) scatters the wave arriving from the
+        // left, fwd[j − 1], and the one arriving from the right, bwd[j].
+        let (k, t) = (&self.k[1..n], &self.t[1..n]);
+        let (from_left, from_right) = (&fwd[..n - 1], &bwd[1..n]);
+        let (to_right, to_left) = (&mut fwd_next[1..n], &mut bwd_next[..n - 1]);
+        for j in 0..n - 1 {
+            let (f, b) = (from_left[j], from_right[j]);
+            to_right[j] = g * (t[j] * f - k[j] * b);
+            to_left[j] = g * (k[j] * f + t[j] * b);
         }
-        let arriving = prev;
+        let arriving = fwd[n - 1];
         let reflected = match self.params.lips {
             LipModel::Open => -arriving,
             LipModel::Radiation => self.lips.tick(arriving),
         };
-        bwd[n - 1] = g * reflected;
-        let u_lips = (arriving - reflected) / self.sqrt_z_last;
+        bwd_next[n - 1] = g * reflected;
+        core::mem::swap(&mut self.fwd, &mut self.fwd_next);
+        core::mem::swap(&mut self.bwd, &mut self.bwd_next);
+        let u_lips = (arriving - reflected) * self.inv_sqrt_z_last;
         self.radiate.tick(u_lips)
     }
 
@@ -429,7 +444,7 @@ impl Tube {
         // in waves normalised by √Z0.
         let z_first = rho_c / self.area[0];
         self.inject = z_first.sqrt() * (1.0 + self.params.glottal_reflection) / 2.0;
-        self.sqrt_z_last = (rho_c / self.area[n - 1]).sqrt();
+        self.inv_sqrt_z_last = 1.0 / (rho_c / self.area[n - 1]).sqrt();
         self.lips.set(
             self.area[n - 1],
             self.lip_area,

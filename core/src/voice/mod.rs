@@ -25,6 +25,11 @@ pub const OUTPUT_FULL_SCALE_PA: f64 = 2.0;
 /// Exponent of the glottal length's fall with pitch, `L ∝ f0^−1.5` (see [`Voice::tick`]).
 const LEVEL_EXPONENT: f64 = 1.5;
 
+/// Largest magnitude the engine ever outputs, relative to full scale: 16 is +24 dBFS.
+/// A safety limit far above any sound the physics makes (a default voice peaks near
+/// −10 dBFS), so it never acts on music, only on accidents.
+pub const OUTPUT_LIMIT: f64 = 16.0;
+
 /// Crossfade when the tract kind changes, s.
 pub const TRACT_CROSSFADE_S: f64 = 0.02;
 
@@ -92,6 +97,12 @@ impl Tracts {
         })
     }
 
+    fn reset(&mut self) {
+        self.tube.reset();
+        self.formant.reset();
+        self.none.reset();
+    }
+
     fn get(&mut self, kind: TractKind) -> &mut Tract {
         match kind {
             TractKind::Tube => &mut self.tube,
@@ -157,6 +168,18 @@ pub struct Voice {
     age: u64,
     /// Samples in a row that the idle voice's tract has been below [`DORMANT_PA`].
     quiet_samples: usize,
+    /// Per-sample coefficients of the aspiration band-pass (high-pass, low-pass).
+    aspiration_coefficients: (f64, f64),
+    /// The glottal length for the level across the range, kept from the last sample with
+    /// its inputs (K, M, L, base pitch): it changes only while one of them glides.
+    level_cache: LevelCache,
+}
+
+/// See [`Voice::level_cache`](Voice).
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct LevelCache {
+    inputs: (f64, f64, f64, f64),
+    l_m: f64,
 }
 
 /// Below this output (Pa) for [`DORMANT_SAMPLES`] in a row, an idle voice stops ticking.
@@ -199,6 +222,11 @@ impl Voice {
             vibrato_phase: 0.0,
             age: 0,
             quiet_samples: DORMANT_SAMPLES,
+            aspiration_coefficients: (
+                1.0 - (-TAU * ASPIRATION_BAND_HZ.0 * (1.0 / fs_hz)).exp(),
+                1.0 - (-TAU * ASPIRATION_BAND_HZ.1 * (1.0 / fs_hz)).exp(),
+            ),
+            level_cache: LevelCache { inputs: (f64::NAN, 0.0, 0.0, 0.0), l_m: 0.0 },
         })
     }
 
@@ -267,6 +295,7 @@ impl Voice {
     pub fn kill(&mut self) {
         self.envelope.kill();
         self.source.rest();
+        self.tracts.reset();
         self.key = None;
     }
 
@@ -276,6 +305,7 @@ impl Voice {
         self.source.set_model(patch.model);
         self.source.set_drive(patch.drive);
         self.source.set_quality(patch.quality);
+        self.source.set_contact(patch.contact);
         if patch.tract != self.tract {
             self.switch_tract(patch.tract);
         }
@@ -292,6 +322,15 @@ impl Voice {
     pub fn set_tract_length_cm(&mut self, cm: f64) {
         // The engine passes only checked lengths.
         let _ = self.tracts.tube.set_tract_length_cm(cm);
+    }
+
+    /// Whether the voice is asleep: idle, its tract rung out, so that [`tick`](Self::tick)
+    /// returns 0 and changes nothing until the next note.
+    #[inline]
+    pub fn is_asleep(&self) -> bool {
+        self.envelope.stage() == Stage::Idle
+            && self.tract_fade == 0.0
+            && self.quiet_samples >= DORMANT_SAMPLES
     }
 
     /// One output sample, Pa at the listener. Never allocates, locks or panics.
@@ -345,9 +384,14 @@ impl Voice {
         // on A2/A1, so the motion is unchanged): the fold speaks at its own size at its
         // own pitch √(K/M)/2π, and the level through the tube rises about 10 dB over four
         // octaves, as the loudness of a singer's range does (the voice range profile).
-        let own_hz = (glottis.k_n_per_m / glottis.m_kg).sqrt() / TAU;
-        glottis.l_m = (glottis.l_m * (own_hz / base_hz.max(1.0)).powf(LEVEL_EXPONENT))
-            .clamp(ParamId::L.spec().min, ParamId::L.spec().max);
+        let inputs = (glottis.k_n_per_m, glottis.m_kg, glottis.l_m, base_hz);
+        if inputs != self.level_cache.inputs {
+            let own_hz = (glottis.k_n_per_m / glottis.m_kg).sqrt() / TAU;
+            let l_m = (glottis.l_m * (own_hz / base_hz.max(1.0)).powf(LEVEL_EXPONENT))
+                .clamp(ParamId::L.spec().min, ParamId::L.spec().max);
+            self.level_cache = LevelCache { inputs, l_m };
+        }
+        glottis.l_m = self.level_cache.l_m;
         // Controls are checked by the engine; an invalid one leaves the last value.
         let _ = self.source.set_params(glottis);
         let u = self.source.tick(&SourceControl { f0_hz, ps_pa, swing_m });
@@ -357,12 +401,21 @@ impl Voice {
         let white = self.noise.gaussian();
         let (hp_state, lp_state) = &mut self.aspiration_state;
         let hp = white - *hp_state;
-        *hp_state += (1.0 - (-TAU * ASPIRATION_BAND_HZ.0 * dt).exp()) * hp;
-        *lp_state += (1.0 - (-TAU * ASPIRATION_BAND_HZ.1 * dt).exp()) * (hp - *lp_state);
+        let (c_hp, c_lp) = self.aspiration_coefficients;
+        *hp_state += c_hp * hp;
+        *lp_state += c_lp * (hp - *lp_state);
         let length_ratio = glottis.l_m / controls.glottis.l_m;
         let u = u * (1.0 + controls.breathiness * ASPIRATION_GAIN * *lp_state / length_ratio);
 
-        self.radiate(u)
+        let out = self.radiate(u);
+        if out.is_finite() {
+            out
+        } else {
+            // Not reachable with sanitised controls; a voice that ever failed would be
+            // silenced and rebuilt from rest rather than poison the mix.
+            self.kill();
+            0.0
+        }
     }
 
     /// Starts the crossfade to `kind`. A tract that is not sounding holds whatever it

@@ -83,6 +83,10 @@ const SEED_FRACTION: f64 = 0.3;
 /// Start of the surface-wave model at rest, m (it grows by itself from there).
 const WAVE_SEED_M: f64 = 1e-4;
 
+/// A swing of X1 beyond this is no fold's (the widest swing aimed for is
+/// [`MAX_AMPLITUDE_M`]): the oscillator has run away and is returned to rest, m.
+const DIVERGED_M: f64 = 0.01;
+
 /// Duration of the crossfade when the model changes, s.
 pub const MODEL_CROSSFADE_S: f64 = 0.02;
 
@@ -348,7 +352,9 @@ pub struct VoiceSource {
     f_linear_hz: f64,
     /// Measured own period × √(K/M)/2π: the tuning correction.
     warp: f64,
-    gamma_per_s: f64,
+    regulation_per_s: f64,
+    /// Whether `regulation_per_s` comes from a measured cycle.
+    regulated: bool,
     fs_hz: f64,
     /// Decimators by 2, 4 and 8, all built at construction so that the quality can change
     /// without allocating.
@@ -380,7 +386,8 @@ impl VoiceSource {
             tracker: CycleTracker::new(),
             f_linear_hz: linear_frequency_hz(p),
             warp: 1.0,
-            gamma_per_s: 0.0,
+            regulation_per_s: 0.0,
+            regulated: false,
             fs_hz,
             decimators: [Decimator::new(2), Decimator::new(4), Decimator::new(8)],
         };
@@ -416,7 +423,8 @@ impl VoiceSource {
         self.fold.reset_to(0.0);
         self.fade = 0.0;
         self.tracker = CycleTracker::new();
-        self.gamma_per_s = 0.0;
+        self.regulation_per_s = 0.0;
+        self.regulated = true;
         self.decimators.iter_mut().for_each(Decimator::clear);
     }
 
@@ -435,8 +443,10 @@ impl VoiceSource {
         self.fold.reset_to(seed);
         self.tracker = CycleTracker::new();
         self.tracker.prev_x_m = seed;
-        let p = self.fold.glottis.params();
-        self.gamma_per_s = p.b_n_s_per_m / p.m_kg + REGULATOR_GAIN * self.f_linear_hz;
+        // Until the first cycle is measured, the drive grows the swing at the rate of the
+        // fold's own frequency as it is on each step (not as it was at note-on: the
+        // parameters of a voice that slept may still change on its first sample).
+        self.regulated = false;
     }
 
     /// Replaces the fold's parameters (Ps is carried by the control). Never allocates.
@@ -446,8 +456,11 @@ impl VoiceSource {
             // Valid for one fold, valid for the other.
             let _ = self.fading.glottis.set_params(params);
         }
+        let old = &self.settings.params;
+        if (params.k_n_per_m, params.m_kg) != (old.k_n_per_m, old.m_kg) {
+            self.f_linear_hz = linear_frequency_hz(&params);
+        }
         self.settings.params = params;
-        self.f_linear_hz = linear_frequency_hz(&params);
         Ok(())
     }
 
@@ -477,6 +490,15 @@ impl VoiceSource {
         self.settings.drive = drive;
     }
 
+    /// Chooses the contact law of both folds (the one sounding and the one fading out).
+    pub fn set_contact(&mut self, contact: Contact) {
+        if contact != self.settings.contact {
+            self.settings.contact = contact;
+            self.fold.glottis.set_contact(contact);
+            self.fading.glottis.set_contact(contact);
+        }
+    }
+
     /// One output sample of glottal flow, m³/s. Never allocates, locks or panics.
     #[inline]
     pub fn tick(&mut self, control: &SourceControl) -> f64 {
@@ -491,8 +513,19 @@ impl VoiceSource {
         }
         let mut u = 0.0;
         for _ in 0..os {
+            // The air first makes up for the tissue's own damping B/M (as it is now, so
+            // that a change of B never leaves a net negative damping behind), then
+            // regulates the swing.
             let drive = match (self.settings.drive, self.settings.model) {
-                (Drive::Regulated, Model::Seesaw) => self.gamma_per_s,
+                (Drive::Regulated, Model::Seesaw) => {
+                    let p = self.fold.glottis.params();
+                    let regulation = if self.regulated {
+                        self.regulation_per_s
+                    } else {
+                        REGULATOR_GAIN * self.f_linear_hz
+                    };
+                    p.b_n_s_per_m / p.m_kg + regulation
+                }
                 _ => 0.0,
             };
             self.fold.glottis.set_drive(drive);
@@ -504,6 +537,12 @@ impl VoiceSource {
                 self.fade = (self.fade - self.fade_step / os as f64).max(0.0);
             }
             let (x1, _) = self.fold.glottis.state();
+            if !x1.is_finite() || x1.abs() > DIVERGED_M {
+                // Not reached with parameters in their ranges; should a fold ever run
+                // away, it goes back to rest instead of staying lost.
+                self.rest();
+                return 0.0;
+            }
             if let Some(cycle) = self.tracker.track(x1, h_s) {
                 self.on_cycle(cycle, target);
             }
@@ -528,8 +567,8 @@ impl VoiceSource {
         let g = (REGULATOR_GAIN * (1.0 - ratio * ratio)).max(-MAX_BRAKING);
         let g = if g.is_finite() { g } else { -MAX_BRAKING };
         // The air first makes up for the tissue's own damping B/M, then regulates.
-        let p = self.fold.glottis.params();
-        self.gamma_per_s = p.b_n_s_per_m / p.m_kg + g / period;
+        self.regulation_per_s = g / period;
+        self.regulated = true;
     }
 }
 

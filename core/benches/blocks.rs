@@ -1,0 +1,214 @@
+//! Real-time behaviour that criterion's means do not show, measured block by block with
+//! `Instant`:
+//!
+//! 1. **Worst block against the mean** over a long run of 64-sample blocks: eight voices
+//!    playing a changing chord (note-ons, releases, steals), so every rare path of the
+//!    voice (cycle-by-cycle regulation, vowel glides, note starts) is in the run. The same
+//!    events are played several times and each block keeps its fastest time, which
+//!    removes the preemption of a shared machine and leaves the cost of the work itself;
+//!    the raw worst is printed too.
+//! 2. **Denormals**: the cost of a voice per 64-sample block while it sounds, while its
+//!    release decays and while its tube rings out, against its sustained cost.
+//! 3. **Cost per voice against the number of voices** (1 to 64, 128-sample blocks): the
+//!    table BENCHMARKS.md plots; written as CSV to `$FULCRUM_BENCH_CSV` if set.
+//! 4. **The peer in the same run**: one Fulcrum voice and the `pink-trombone` crate
+//!    rendering the same second of audio, best of several runs.
+//!
+//! `cargo bench -p fulcrum-core --bench blocks`. With `--quick` (or when run by
+//! `cargo test --benches`, which passes no `--bench`) every run is short: a smoke test.
+
+mod common;
+
+use common::{FS_HZ, chord, patch, pink_trombone, sounding_engine};
+use fulcrum_core::engine::{Engine, Event};
+use std::hint::black_box;
+use std::time::Instant;
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let quick = args.iter().any(|a| a == "--quick") || !args.iter().any(|a| a == "--bench");
+    let scale = if quick { 0.05 } else { 1.0 };
+    println!("fulcrum-core realtime benchmarks ({})", if quick { "quick" } else { "full" });
+    worst_block(scale);
+    denormals();
+    let rows = voice_sweep(scale);
+    if let Some(path) = std::env::var_os("FULCRUM_BENCH_CSV") {
+        let mut csv = String::from("voices,ns_per_voice_sample,ns_per_sample\n");
+        for (n, per_voice) in &rows {
+            csv.push_str(&format!("{n},{per_voice:.2},{:.2}\n", per_voice * *n as f64));
+        }
+        std::fs::write(&path, csv).expect("write the CSV");
+        println!("wrote {}", path.to_string_lossy());
+    }
+    peer(scale);
+}
+
+/// The chord scene: 8 voices, a new chord of 4 notes every 0.25 s with the last one
+/// released, so voices start, release and are stolen throughout.
+fn scene_events(blocks: usize, block: usize) -> Vec<Vec<Event>> {
+    let per_chord = (0.25 * FS_HZ) as usize / block;
+    let mut events = vec![Vec::new(); blocks];
+    let mut prev: Vec<u8> = Vec::new();
+    for (i, slot) in events.iter_mut().enumerate() {
+        if i % per_chord == 0 {
+            let c = i / per_chord;
+            for &key in &prev {
+                slot.push(Event::NoteOff { key });
+            }
+            prev = (0..4).map(|k| 40 + ((c * 5 + k * 4) % 36) as u8).collect();
+            for &key in &prev {
+                slot.push(Event::NoteOn { key, velocity: 0.6 + 0.1 * k_f(key) });
+            }
+        }
+    }
+    events
+}
+
+fn k_f(key: u8) -> f64 {
+    f64::from(key % 4)
+}
+
+fn worst_block(scale: f64) {
+    const BLOCK: usize = 64;
+    let seconds = 30.0 * scale;
+    let blocks = (seconds * FS_HZ) as usize / BLOCK;
+    let events = scene_events(blocks, BLOCK);
+    let repeats = 5;
+    let mut best = vec![f64::INFINITY; blocks];
+    let mut raw_worst: f64 = 0.0;
+    let mut raw_sum = 0.0;
+    let mut buf = [0.0f32; BLOCK];
+    for _ in 0..repeats {
+        let mut e = Engine::new(patch(8), FS_HZ).unwrap();
+        for (i, evs) in events.iter().enumerate() {
+            let t = Instant::now();
+            for &ev in evs {
+                e.handle(ev);
+            }
+            e.process(&mut buf);
+            let dt = t.elapsed().as_secs_f64();
+            black_box(&buf);
+            best[i] = best[i].min(dt);
+            raw_worst = raw_worst.max(dt);
+            raw_sum += dt;
+        }
+    }
+    let mean = best.iter().sum::<f64>() / blocks as f64;
+    let worst = best.iter().copied().fold(0.0, f64::max);
+    let raw_mean = raw_sum / (blocks * repeats) as f64;
+    let mut sorted = best.clone();
+    sorted.sort_by(f64::total_cmp);
+    let p999 = sorted[((blocks as f64 * 0.999) as usize).min(blocks - 1)];
+    println!(
+        "worst block, 8 voices, {seconds:.1} s in {BLOCK}-sample blocks: mean {:.1} us, \
+         worst {:.1} us = {:.2} x mean, 99.9th percentile {:.2} x mean \
+         (fastest of {repeats} runs per block); raw: mean {:.1} us, worst {:.1} us = {:.2} x mean",
+        mean * 1e6,
+        worst * 1e6,
+        worst / mean,
+        p999 / mean,
+        raw_mean * 1e6,
+        raw_worst * 1e6,
+        raw_worst / raw_mean
+    );
+}
+
+/// Time per sample of the next 16 blocks, s.
+fn time_window(e: &mut Engine, buf: &mut [f32]) -> f64 {
+    let t = Instant::now();
+    for _ in 0..16 {
+        e.process(buf);
+    }
+    let dt = t.elapsed().as_secs_f64() / (16 * buf.len()) as f64;
+    black_box(&buf);
+    dt
+}
+
+fn denormals() {
+    const BLOCK: usize = 64;
+    const WINDOWS: usize = 60;
+    // The same note played 5 times; each 1024-sample window keeps its fastest time.
+    let mut best = [f64::INFINITY; WINDOWS];
+    let mut sustain = f64::INFINITY;
+    let mut tail_windows = 0;
+    let mut buf = [0.0f32; BLOCK];
+    for _ in 0..5 {
+        let mut e = Engine::new(patch(1), FS_HZ).unwrap();
+        e.handle(Event::NoteOn { key: 48, velocity: 0.8 });
+        for _ in 0..(0.5 * FS_HZ) as usize / (16 * BLOCK) {
+            sustain = sustain.min(time_window(&mut e, &mut buf));
+        }
+        e.handle(Event::NoteOff { key: 48 });
+        // Through the release and on through the tube's ring-out until the voice sleeps.
+        for (w, slot) in best.iter_mut().enumerate() {
+            *slot = slot.min(time_window(&mut e, &mut buf));
+            if e.voices()[0].is_asleep() || w + 1 == WINDOWS {
+                tail_windows = tail_windows.max(w + 1);
+                break;
+            }
+        }
+    }
+    let worst_tail = best[..tail_windows.max(1)].iter().copied().fold(0.0, f64::max);
+    println!(
+        "denormals: 1 voice sounding {:.1} ns/sample; slowest 1024-sample window of its \
+         release and ring-out ({tail_windows} windows, fastest of 5 runs each) \
+         {:.1} ns/sample = {:.2} x",
+        sustain * 1e9,
+        worst_tail * 1e9,
+        worst_tail / sustain
+    );
+}
+
+/// Median ns per voice-sample for 1 to 64 voices in 128-sample blocks.
+fn voice_sweep(scale: f64) -> Vec<(usize, f64)> {
+    const BLOCK: usize = 128;
+    let mut rows = Vec::new();
+    println!("voices, ns per voice-sample (median of 9 runs), ns per output sample");
+    for n in [1usize, 2, 4, 8, 16, 32, 64] {
+        let mut e = sounding_engine(n);
+        assert_eq!(e.active_voices(), chord(n).len());
+        let mut buf = [0.0f32; BLOCK];
+        let blocks = ((0.25 * FS_HZ * scale) as usize / BLOCK).max(2);
+        let mut runs: Vec<f64> = (0..9)
+            .map(|_| {
+                let t = Instant::now();
+                for _ in 0..blocks {
+                    e.process(&mut buf);
+                }
+                black_box(&buf);
+                t.elapsed().as_secs_f64() * 1e9 / (blocks * BLOCK * n) as f64
+            })
+            .collect();
+        runs.sort_by(f64::total_cmp);
+        let median = runs[runs.len() / 2];
+        println!("{n:>3}, {median:8.1}, {:8.1}", median * n as f64);
+        rows.push((n, median));
+    }
+    rows
+}
+
+fn peer(scale: f64) {
+    let samples = ((FS_HZ * scale) as usize).max(4096);
+    let mut fulcrum = sounding_engine(1);
+    let mut trombone = pink_trombone();
+    let mut buf = vec![0.0f32; samples];
+    let mut best = |f: &mut dyn FnMut(&mut [f32])| {
+        let mut best = f64::INFINITY;
+        for _ in 0..5 {
+            let t = Instant::now();
+            for chunk in buf.chunks_mut(128) {
+                f(chunk);
+            }
+            best = best.min(t.elapsed().as_secs_f64() * 1e9 / samples as f64);
+            black_box(&buf);
+        }
+        best
+    };
+    let ours = best(&mut |b| fulcrum.process(b));
+    let theirs = best(&mut |b| trombone.synthesize(b));
+    println!(
+        "peer, one voice, {samples} samples at 48 kHz, best of 5: Fulcrum {ours:.1} ns/sample, \
+         pink-trombone {theirs:.1} ns/sample: Fulcrum is {:.2} x faster",
+        theirs / ours
+    );
+}

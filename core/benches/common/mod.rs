@@ -1,0 +1,56 @@
+//! What the benchmarks share: the scenes they play and the peer they play against.
+
+#![allow(dead_code)]
+
+use fulcrum_core::engine::{Engine, Event};
+use fulcrum_core::voice::Patch;
+
+/// Host sample rate of every benchmark, Hz.
+pub const FS_HZ: f64 = 48_000.0;
+
+/// The default patch with `voices` voices.
+pub fn patch(voices: usize) -> Patch {
+    Patch { voices, ..Patch::default() }
+}
+
+/// Keys of a chord of `n` notes: a spread of fifths and thirds from C2, all distinct.
+pub fn chord(n: usize) -> Vec<u8> {
+    (0..n).map(|i| 36 + ((i * 7) % 64) as u8).collect()
+}
+
+/// An engine at 48 kHz with `n` notes held, past their attack (0.2 s rendered).
+pub fn sounding_engine(n: usize) -> Engine {
+    let mut e = Engine::new(patch(n.max(1)), FS_HZ).expect("default patch builds");
+    for key in chord(n) {
+        e.handle(Event::NoteOn { key, velocity: 0.8 });
+    }
+    let mut buf = vec![0.0f32; 128];
+    for _ in 0..(0.2 * FS_HZ) as usize / 128 {
+        e.process(&mut buf);
+    }
+    e
+}
+
+/// The `pink-trombone` crate at 48 kHz, singing (intensity and loudness up, A3).
+pub fn pink_trombone() -> pink_trombone::PinkTrombone {
+    let mut rng = XorShift(0x2545_F491_4F6C_DD1D);
+    let mut p = pink_trombone::PinkTrombone::new(FS_HZ as u32, &mut rng, 1);
+    p.set_intensity(1.0);
+    p.set_loudness(1.0);
+    p.set_musical_note(0.0);
+    let mut buf = vec![0.0f32; 9600];
+    p.synthesize(&mut buf);
+    p
+}
+
+/// Uniform noise on [0, 1) for the peer's noise buffers.
+struct XorShift(u64);
+
+impl pink_trombone::NoiseSource<f64> for XorShift {
+    fn noise(&mut self) -> f64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+}

@@ -1,0 +1,238 @@
+//! Fulcrum as a CLAP and VST3 instrument: nice-plug glue around the core
+//! [`Engine`], and nothing more. Parameters map to a [`Patch`] ([`params`]); note
+//! events split each block so that every event lands on its own sample; the engine is
+//! built at the host's sample rate in `activate`, and `process` never allocates.
+
+// nice-plug's export macros (`nice_export_clap!`, `nice_export_vst3!`) expand to the
+// C ABI entry points, which are `unsafe` code: allowed for this crate, whose own code
+// has none.
+#![allow(unsafe_code)]
+
+pub mod params;
+
+use std::num::NonZeroU32;
+use std::sync::Arc;
+
+use fulcrum_core::engine::{Engine, Event};
+use fulcrum_core::preset;
+use fulcrum_core::voice::Patch;
+use nice_plug::prelude::*;
+
+pub use params::{FulcrumParams, PresetChoice};
+
+/// Longest stretch rendered with one set of parameter values, samples: the vibrato's
+/// smoothers advance at least this often.
+const MAX_CHUNK: usize = 64;
+
+/// The instrument.
+pub struct Fulcrum {
+    params: Arc<FulcrumParams>,
+    /// `Init` and the factory presets, in [`PresetChoice::ALL`] order.
+    presets: [Patch; PresetChoice::ALL.len()],
+    /// Built in `activate`.
+    engine: Option<Engine>,
+    /// The patch last given to the engine.
+    patch: Patch,
+}
+
+impl Default for Fulcrum {
+    fn default() -> Self {
+        let mut presets = [Patch::default(); PresetChoice::ALL.len()];
+        for (slot, choice) in presets.iter_mut().zip(PresetChoice::ALL) {
+            if let Some(found) = choice.factory_id().and_then(preset::find) {
+                *slot = found.preset.patch;
+            }
+        }
+        Self {
+            params: Arc::new(FulcrumParams::default()),
+            presets,
+            engine: None,
+            patch: Patch::default(),
+        }
+    }
+}
+
+impl Fulcrum {
+    /// The patch the parameters describe now, vibrato smoothers advanced by `steps`.
+    fn current_patch(&self, steps: u32) -> Patch {
+        let base = &self.presets[self.params.preset() as usize];
+        self.params.patch(base, steps)
+    }
+}
+
+/// The engine's event for a note event, if it has one.
+fn engine_event(event: &PluginNoteEvent<Fulcrum>) -> Option<Event> {
+    use control_change::{ALL_NOTES_OFF, ALL_SOUND_OFF, DAMPER_PEDAL, MODULATION_MSB};
+    Some(match *event {
+        NoteEvent::NoteOn { key, velocity, .. } => match key.number() {
+            Some(key) => Event::NoteOn { key, velocity: f64::from(velocity) },
+            None => return None,
+        },
+        NoteEvent::NoteOff { key, .. } | NoteEvent::Choke { key, .. } => match key.number() {
+            Some(key) => Event::NoteOff { key },
+            None => Event::AllNotesOff,
+        },
+        NoteEvent::MidiPitchBend { value, .. } => Event::PitchBend(f64::from(value) * 2.0 - 1.0),
+        NoteEvent::MidiCC { cc, value, .. } => match cc {
+            MODULATION_MSB => Event::ModWheel(f64::from(value)),
+            DAMPER_PEDAL => Event::Sustain(value >= 0.5),
+            ALL_NOTES_OFF => Event::AllNotesOff,
+            ALL_SOUND_OFF => Event::AllSoundOff,
+            _ => return None,
+        },
+        _ => return None,
+    })
+}
+
+impl Plugin for Fulcrum {
+    const NAME: &'static str = "Fulcrum";
+    const VENDOR: &'static str = "Fulcrum";
+    const URL: &'static str = env!("CARGO_PKG_REPOSITORY");
+    const EMAIL: &'static str = "";
+    const VERSION: &'static str = env!("CARGO_PKG_VERSION");
+
+    const AUDIO_IO_LAYOUTS: &'static [AudioIOLayout] = &[
+        AudioIOLayout {
+            main_input_channels: None,
+            main_output_channels: NonZeroU32::new(2),
+            ..AudioIOLayout::const_default()
+        },
+        AudioIOLayout {
+            main_input_channels: None,
+            main_output_channels: NonZeroU32::new(1),
+            ..AudioIOLayout::const_default()
+        },
+    ];
+
+    const MIDI_INPUT: MidiConfig = MidiConfig::MidiCCs;
+    const SAMPLE_ACCURATE_AUTOMATION: bool = true;
+
+    type Editor = ();
+    type SysExMessage = ();
+    type BackgroundTask = ();
+
+    fn params(&self) -> Arc<dyn Params> {
+        self.params.clone()
+    }
+
+    /// Old states lack the parameters added since: those take their defaults (rather
+    /// than keeping whatever the plugin had before the load), with a warning.
+    fn filter_state(state: &mut PluginState) {
+        let defaults = FulcrumParams::default().defaults();
+        for (id, value) in defaults {
+            if !state.params.contains_key(id) {
+                nice_warn!("state has no value for `{id}`: its default is used");
+                state.params.insert(id.to_string(), value);
+            }
+        }
+    }
+
+    fn activate(
+        &mut self,
+        _layout: &AudioIOLayout,
+        config: &BufferConfig,
+        _context: &mut impl ActivateContext<Self>,
+    ) -> bool {
+        self.patch = self.current_patch(0);
+        match Engine::new(self.patch, f64::from(config.sample_rate)) {
+            Ok(engine) => {
+                self.engine = Some(engine);
+                true
+            }
+            Err(e) => {
+                nice_error!("cannot run at {} Hz: {e}", config.sample_rate);
+                false
+            }
+        }
+    }
+
+    fn reset(&mut self) {
+        if let Some(engine) = &mut self.engine {
+            engine.handle(Event::AllSoundOff);
+        }
+    }
+
+    fn process(
+        &mut self,
+        buffer: &mut Buffer,
+        _aux: &mut AuxiliaryBuffers,
+        context: &mut impl ProcessContext<Self>,
+    ) -> ProcessStatus {
+        let samples = buffer.samples();
+        let channels = buffer.as_slice();
+        let Some((first, rest)) = channels.split_first_mut() else {
+            return ProcessStatus::Normal;
+        };
+        let Some(mut engine) = self.engine.take() else {
+            first.fill(0.0);
+            rest.iter_mut().for_each(|c| c.fill(0.0));
+            return ProcessStatus::Normal;
+        };
+
+        // Parameter changes arrive between process calls (sample-accurate automation splits
+        // the block at each): apply them before the notes at the block's first sample.
+        let patch = self.current_patch(0);
+        if patch != self.patch {
+            self.patch = patch;
+            engine.set_patch(&patch);
+        }
+        let mut next = context.next_event();
+        let mut pos = 0;
+        while pos < samples {
+            while let Some(event) = next {
+                if event.timing() as usize > pos {
+                    break;
+                }
+                if let Some(e) = engine_event(&event) {
+                    engine.handle(e);
+                }
+                next = context.next_event();
+            }
+            let until = next.map_or(samples, |e| (e.timing() as usize).min(samples));
+            let end = until.min(pos + MAX_CHUNK).max(pos + 1);
+            let patch = self.current_patch((end - pos) as u32);
+            if patch != self.patch {
+                self.patch = patch;
+                engine.set_patch(&patch);
+            }
+            engine.process(&mut first[pos..end]);
+            pos = end;
+        }
+        // Events past the block's end (none should be) take effect now.
+        while let Some(event) = next {
+            if let Some(e) = engine_event(&event) {
+                engine.handle(e);
+            }
+            next = context.next_event();
+        }
+        for channel in rest.iter_mut() {
+            channel.copy_from_slice(first);
+        }
+        let sounding = engine.active_voices() > 0;
+        self.engine = Some(engine);
+        if sounding { ProcessStatus::KeepAlive } else { ProcessStatus::Normal }
+    }
+}
+
+impl ClapPlugin for Fulcrum {
+    const CLAP_ID: &'static str = "org.fulcrum-synth.fulcrum";
+    const CLAP_DESCRIPTION: Option<&'static str> =
+        Some("A physical vocal synthesizer: a seesaw one-mass model of the vocal folds");
+    const CLAP_MANUAL_URL: Option<&'static str> = None;
+    const CLAP_SUPPORT_URL: Option<&'static str> = None;
+    const CLAP_FEATURES: &'static [ClapFeature] = &[
+        ClapFeature::Instrument,
+        ClapFeature::Synthesizer,
+        ClapFeature::Stereo,
+        ClapFeature::Mono,
+    ];
+}
+
+impl Vst3Plugin for Fulcrum {
+    const VST3_CLASS_ID: [u8; 16] = *b"FulcrumSeesawVox";
+    const VST3_SUBCATEGORIES: &'static [Vst3SubCategory] =
+        &[Vst3SubCategory::Instrument, Vst3SubCategory::Synth];
+}
+
+nice_export_clap!(Fulcrum);
+nice_export_vst3!(Fulcrum);

@@ -1,0 +1,258 @@
+//! A minimal offline CLAP host for testing the bundled Fulcrum plugin: it loads the
+//! `.clap`, lists the parameters, renders notes and parameter changes block by block on
+//! an audio thread, and saves and loads the plugin's state.
+
+use std::error::Error;
+use std::path::{Path, PathBuf};
+
+use clack_extensions::params::{ParamInfoBuffer, PluginParams};
+use clack_extensions::state::PluginState;
+use clack_host::events::Match;
+use clack_host::events::event_types::{MidiEvent, NoteOffEvent, NoteOnEvent, ParamValueEvent};
+use clack_host::prelude::*;
+
+/// Sample rate of every render, Hz.
+pub const FS_HZ: f64 = 48_000.0;
+
+/// Frames per process call.
+pub const BLOCK: usize = 256;
+
+/// The CLAP ID of the plugin.
+pub const PLUGIN_ID: &str = "org.fulcrum-synth.fulcrum";
+
+type AnyError = Box<dyn Error>;
+
+/// The bundle to test: `$FULCRUM_CLAP`, else `target/bundled/Fulcrum.clap` under
+/// `$CARGO_TARGET_DIR` or the repository's `target/`.
+pub fn bundle_path() -> PathBuf {
+    if let Some(p) = std::env::var_os("FULCRUM_CLAP") {
+        return PathBuf::from(p);
+    }
+    let target = std::env::var_os("CARGO_TARGET_DIR")
+        .map_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../../target"), PathBuf::from);
+    target.join("bundled/Fulcrum.clap")
+}
+
+struct Shared;
+
+impl SharedHandler<'_> for Shared {
+    fn request_restart(&self) {}
+    fn request_process(&self) {}
+    fn request_callback(&self) {}
+}
+
+struct TestHost;
+
+impl HostHandlers for TestHost {
+    type Shared<'a> = Shared;
+    type MainThread<'a> = ();
+    type AudioProcessor<'a> = ();
+}
+
+/// A parameter as the plugin describes it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Param {
+    /// CLAP parameter ID.
+    pub id: u32,
+    /// Display name.
+    pub name: String,
+    /// Group path ("module").
+    pub module: String,
+    /// Smallest plain value.
+    pub min: f64,
+    /// Largest plain value.
+    pub max: f64,
+    /// Default plain value.
+    pub default: f64,
+    /// Whether it has discrete steps.
+    pub stepped: bool,
+    /// Whether the host may automate it.
+    pub automatable: bool,
+    /// Whether it is hidden from the user.
+    pub hidden: bool,
+}
+
+/// One thing that happens during a render, at a frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Ev {
+    /// A key goes down (velocity 0–1).
+    On(u8, f64),
+    /// A key comes up.
+    Off(u8),
+    /// A parameter takes a plain value.
+    Set(u32, f64),
+    /// A raw MIDI 1 message.
+    Midi([u8; 3]),
+}
+
+/// A loaded plugin instance.
+pub struct Plugin {
+    // Field order matters: the instance goes before the entry that holds its code.
+    instance: PluginInstance<TestHost>,
+    params: PluginParams,
+    state: PluginState,
+    _entry: PluginEntry,
+}
+
+impl Plugin {
+    /// Loads the bundle and creates an instance of Fulcrum.
+    pub fn load(path: &Path) -> Result<Self, AnyError> {
+        let host_info = HostInfo::new("fulcrum-clap-host", "Fulcrum", "", "0.1.0")?;
+        // SAFETY: loading a shared library runs its initialisers; this is the plugin under
+        // test, built from this repository.
+        let entry = unsafe { PluginEntry::load(path)? };
+        let factory = entry.get_plugin_factory().ok_or("no plugin factory")?;
+        let descriptor = factory
+            .plugin_descriptors()
+            .find(|d| d.id().is_some_and(|id| id.to_bytes() == PLUGIN_ID.as_bytes()))
+            .ok_or("Fulcrum is not in the bundle")?;
+        let id = descriptor.id().ok_or("no ID")?.to_owned();
+        let mut instance =
+            PluginInstance::<TestHost>::new(|_| Shared, |_| (), &entry, &id, &host_info)?;
+        let shared = instance.plugin_shared_handle();
+        let params = shared.get_extension::<PluginParams>().ok_or("no params extension")?;
+        let state = shared.get_extension::<PluginState>().ok_or("no state extension")?;
+        let _ = instance.plugin_handle();
+        Ok(Self { instance, params, state, _entry: entry })
+    }
+
+    /// The descriptor's name and features, as `(name, features)`.
+    pub fn describe(path: &Path) -> Result<(String, Vec<String>), AnyError> {
+        // SAFETY: as in `load`.
+        let entry = unsafe { PluginEntry::load(path)? };
+        let factory = entry.get_plugin_factory().ok_or("no plugin factory")?;
+        let d = factory.plugin_descriptors().next().ok_or("no plugin")?;
+        let name = d.name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        let features = d.features().map(|f| f.to_string_lossy().into_owned()).collect();
+        Ok((name, features))
+    }
+
+    /// Every parameter, in the plugin's order.
+    pub fn params(&mut self) -> Vec<Param> {
+        let handle = self.instance.plugin_handle();
+        let mut buffer = ParamInfoBuffer::new();
+        (0..self.params.count(&handle))
+            .filter_map(|i| {
+                let info = self.params.get_info(&handle, i, &mut buffer)?;
+                let text = |b: &[u8]| {
+                    String::from_utf8_lossy(b.split(|c| *c == 0).next().unwrap_or(&[])).into_owned()
+                };
+                use clack_extensions::params::ParamInfoFlags as F;
+                Some(Param {
+                    id: info.id.get(),
+                    name: text(info.name),
+                    module: text(info.module),
+                    min: info.min_value,
+                    max: info.max_value,
+                    default: info.default_value,
+                    stepped: info.flags.contains(F::IS_STEPPED),
+                    automatable: info.flags.contains(F::IS_AUTOMATABLE),
+                    hidden: info.flags.contains(F::IS_HIDDEN),
+                })
+            })
+            .collect()
+    }
+
+    /// A parameter's current plain value.
+    pub fn value(&mut self, id: u32) -> Option<f64> {
+        let handle = self.instance.plugin_handle();
+        self.params.get_value(&handle, ClapId::new(id))
+    }
+
+    /// How the plugin displays a plain value.
+    pub fn text(&mut self, id: u32, value: f64) -> Option<String> {
+        let handle = self.instance.plugin_handle();
+        let mut buffer = [0u8; 256];
+        let bytes = self.params.value_to_text(&handle, ClapId::new(id), value, &mut buffer).ok()?;
+        Some(String::from_utf8_lossy(bytes).into_owned())
+    }
+
+    /// The plugin's state.
+    pub fn save(&mut self) -> Result<Vec<u8>, AnyError> {
+        let handle = self.instance.plugin_handle();
+        let mut out = Vec::new();
+        self.state.save(&handle, &mut out)?;
+        Ok(out)
+    }
+
+    /// Loads a state; `Err` when the plugin refuses it.
+    pub fn load_state(&mut self, bytes: &[u8]) -> Result<(), AnyError> {
+        let handle = self.instance.plugin_handle();
+        self.state.load(&handle, &mut &bytes[..])?;
+        Ok(())
+    }
+
+    /// Renders `frames` frames (first channel of a stereo output) with `events` (frame,
+    /// event), sorted by frame, in blocks of [`BLOCK`] on an audio thread. Activates the
+    /// plugin for the render and deactivates it after.
+    pub fn render(&mut self, frames: usize, events: &[(usize, Ev)]) -> Result<Vec<f32>, AnyError> {
+        let config = PluginAudioConfiguration {
+            sample_rate: FS_HZ,
+            min_frames_count: 1,
+            max_frames_count: BLOCK as u32,
+        };
+        let processor = self.instance.activate(|_, _| (), config)?;
+        let (processor, out) = std::thread::scope(|s| {
+            s.spawn(move || -> Result<_, String> {
+                let mut processor = processor.start_processing().map_err(|e| e.to_string())?;
+                let mut out = Vec::with_capacity(frames);
+                let mut left = vec![0.0f32; BLOCK];
+                let mut right = vec![0.0f32; BLOCK];
+                let mut output_ports = AudioPorts::with_capacity(2, 1);
+                let mut in_events = EventBuffer::new();
+                let mut out_events = EventBuffer::new();
+                let mut next = 0;
+                let mut start = 0;
+                while start < frames {
+                    let n = BLOCK.min(frames - start);
+                    in_events.clear();
+                    out_events.clear();
+                    while next < events.len() && events[next].0 < start + n {
+                        let (at, ev) = events[next];
+                        let t = (at.max(start) - start) as u32;
+                        let note = |key: u8| Pckn::new(0u16, 0u16, u16::from(key), Match::All);
+                        match ev {
+                            Ev::On(key, v) => in_events.push(&NoteOnEvent::new(t, note(key), v)),
+                            Ev::Off(key) => in_events.push(&NoteOffEvent::new(t, note(key), 0.0)),
+                            Ev::Set(id, v) => in_events.push(&ParamValueEvent::new(
+                                t,
+                                ClapId::new(id),
+                                Pckn::match_all(),
+                                v,
+                            )),
+                            Ev::Midi(data) => in_events.push(&MidiEvent::new(t, 0, data)),
+                        }
+                        next += 1;
+                    }
+                    let input = InputAudioBuffers::empty();
+                    let mut output = output_ports.with_output_buffers([AudioPortBuffer {
+                        latency: 0,
+                        channels: AudioPortBufferType::f32_output_only(
+                            [&mut left[..n], &mut right[..n]].into_iter(),
+                        ),
+                    }]);
+                    processor
+                        .process(
+                            &input,
+                            &mut output,
+                            &InputEvents::from_buffer(&in_events),
+                            &mut OutputEvents::from_buffer(&mut out_events),
+                            None,
+                            None,
+                        )
+                        .map_err(|e| e.to_string())?;
+                    if left[..n] != right[..n] {
+                        return Err("the two channels differ".into());
+                    }
+                    out.extend_from_slice(&left[..n]);
+                    start += n;
+                }
+                Ok((processor.stop_processing(), out))
+            })
+            .join()
+            .map_err(|_| "the audio thread panicked".to_string())?
+        })?;
+        self.instance.deactivate(processor);
+        Ok(out)
+    }
+}

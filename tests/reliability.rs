@@ -1,0 +1,388 @@
+//! Reliability of the engine under abuse: wild automation (values across and beyond their
+//! ranges, NaN and ±∞, jumps on every sample), every sample rate and block size, MIDI
+//! storms and nonsense, and long runs.
+//!
+//! Long runs have a quick default; `FULCRUM_LONG_RUN_S=3600 cargo test --release --test
+//! reliability long -- --nocapture` renders the full hour. `PROPTEST_CASES=1000` widens
+//! the property tests.
+
+use fulcrum_core::analysis::pitch_hz;
+use fulcrum_core::dsp::Noise;
+use fulcrum_core::engine::{Engine, Event};
+use fulcrum_core::glottis::{Contact, Model, ParamId};
+use fulcrum_core::tract::TractKind;
+use fulcrum_core::voice::{Drive, MAX_VOICES, OUTPUT_LIMIT, Patch, Quality, VoiceMode, midi_to_hz};
+use fulcrum_core::vowel::Vowel;
+use proptest::prelude::*;
+
+mod common;
+
+use common::alloc::{allocations, assert_counting};
+use common::random::{random_event, random_patch};
+
+/// Every numeric field of a patch, in a fixed order, as a mutable reference.
+fn numeric_fields(p: &mut Patch) -> Vec<&mut f64> {
+    let g = &mut p.glottis;
+    vec![
+        &mut g.m_kg,
+        &mut g.b_n_s_per_m,
+        &mut g.k_n_per_m,
+        &mut g.l_m,
+        &mut g.rho_kg_per_m3,
+        &mut g.ps_pa,
+        &mut g.x01_m,
+        &mut g.x02_m,
+        &mut g.x0_m,
+        &mut g.r,
+        &mut g.kt,
+        &mut g.sm_m2,
+        &mut g.tau_s,
+        &mut p.tract_length_cm,
+        &mut p.morph,
+        &mut p.breathiness,
+        &mut p.vibrato_rate_hz,
+        &mut p.vibrato_depth_cents,
+        &mut p.vibrato_delay_s,
+        &mut p.jitter,
+        &mut p.shimmer_db,
+        &mut p.attack_s,
+        &mut p.release_s,
+        &mut p.velocity_sensitivity,
+        &mut p.bend_range_semitones,
+        &mut p.glide_s,
+        &mut p.gain_db,
+    ]
+}
+
+const NUMERIC_FIELDS: usize = 27;
+
+/// Raw values that are anything an automation lane or a corrupt state could send.
+fn wild_value() -> impl Strategy<Value = f64> {
+    prop_oneof![
+        3 => Just(f64::NAN),
+        2 => Just(f64::INFINITY),
+        2 => Just(f64::NEG_INFINITY),
+        2 => Just(0.0),
+        3 => -1e6..1e6f64,
+        3 => proptest::num::f64::ANY,
+        6 => 0.0..1.0f64,
+    ]
+}
+
+/// A patch whose numeric fields are `values` and whose choices come from `picks`.
+fn wild_patch(values: &[f64], picks: &[usize]) -> Patch {
+    let mut p = Patch::default();
+    for (field, &v) in numeric_fields(&mut p).into_iter().zip(values) {
+        *field = v;
+    }
+    let pick = |i: usize, n: usize| picks.get(i).map_or(0, |v| v % n);
+    p.model = Model::ALL[pick(0, 2)];
+    p.drive = [Drive::Paper, Drive::Regulated][pick(1, 2)];
+    p.quality =
+        Quality { oversampling: picks.get(2).copied().unwrap_or(4) % 10, blamp: pick(3, 2) == 1 };
+    p.contact = [Contact::Paper, Contact::Sealed][pick(4, 2)];
+    p.tract = TractKind::ALL[pick(5, 3)];
+    p.vowel_a = Vowel::ALL[pick(6, 10)];
+    p.vowel_b = Vowel::ALL[pick(7, 10)];
+    p.voices = picks.get(8).copied().unwrap_or(8) % (MAX_VOICES + 3);
+    p.mode = [VoiceMode::Poly, VoiceMode::Mono, VoiceMode::Legato][pick(9, 3)];
+    p.drone = pick(10, 2) == 1;
+    p
+}
+
+fn any_event() -> impl Strategy<Value = Event> {
+    prop_oneof![
+        (any::<u8>(), wild_value()).prop_map(|(key, velocity)| Event::NoteOn { key, velocity }),
+        any::<u8>().prop_map(|key| Event::NoteOff { key }),
+        wild_value().prop_map(Event::PitchBend),
+        wild_value().prop_map(Event::ModWheel),
+        any::<bool>().prop_map(Event::Sustain),
+        Just(Event::AllNotesOff),
+        Just(Event::AllSoundOff),
+    ]
+}
+
+/// Renders `seconds` and checks every sample against the output bound.
+fn render_checked(e: &mut Engine, seconds: f64) -> Result<f64, TestCaseError> {
+    let mut peak: f64 = 0.0;
+    for _ in 0..(seconds * e.sample_rate_hz()) as usize {
+        let y = e.tick();
+        prop_assert!(y.is_finite(), "a sample is not finite");
+        prop_assert!(y.abs() <= OUTPUT_LIMIT, "a sample ({y}) is beyond the bound");
+        peak = peak.max(y.abs());
+    }
+    Ok(peak)
+}
+
+/// Pitch (cents from the note) and RMS level of a plain note 57 played by `e` after
+/// everything else has been silenced and the plain patch restored.
+fn sings_normally(e: &mut Engine) -> (f64, f64) {
+    e.handle(Event::AllSoundOff);
+    e.handle(Event::ResetControllers);
+    e.set_patch(&Patch::plain());
+    // Let the controls glide back to the plain patch before the note.
+    (0..(0.1 * e.sample_rate_hz()) as usize).for_each(|_| {
+        e.tick();
+    });
+    e.handle(Event::NoteOn { key: 57, velocity: 0.8 });
+    let fs = e.sample_rate_hz();
+    let x: Vec<f64> = (0..(0.8 * fs) as usize).map(|_| e.tick()).collect();
+    let tail = &x[(0.3 * fs) as usize..];
+    let f = midi_to_hz(57.0);
+    let hz = pitch_hz(tail, fs, f / 1.5, f * 1.5).unwrap_or(0.0);
+    let rms = (tail.iter().map(|v| v * v).sum::<f64>() / tail.len() as f64).sqrt();
+    (1200.0 * (hz / midi_to_hz(57.0)).log2(), rms)
+}
+
+/// The level of note 57 from a fresh engine (computed once).
+fn reference_level() -> f64 {
+    static LEVEL: std::sync::OnceLock<f64> = std::sync::OnceLock::new();
+    *LEVEL.get_or_init(|| sings_normally(&mut Engine::new(Patch::plain(), 48_000.0).unwrap()).1)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 12, ..ProptestConfig::default() })]
+
+    /// Wild patches, jumps between two of them on every sample, and wild events: the
+    /// output stays finite and within the bound, and afterwards the engine sings a plain
+    /// note in tune and at its usual level.
+    #[test]
+    fn wild_automation_stays_bounded_and_the_engine_recovers(
+        a in prop::collection::vec(wild_value(), NUMERIC_FIELDS),
+        b in prop::collection::vec(wild_value(), NUMERIC_FIELDS),
+        picks_a in prop::collection::vec(any::<usize>(), 11),
+        picks_b in prop::collection::vec(any::<usize>(), 11),
+        events in prop::collection::vec(any_event(), 1..40),
+    ) {
+        let fs = 48_000.0;
+        let mut e = Engine::new(Patch::default(), fs).unwrap();
+        let (pa, pb) = (wild_patch(&a, &picks_a), wild_patch(&b, &picks_b));
+        e.set_patch(&pa);
+        for ev in &events {
+            e.handle(*ev);
+        }
+        // Well-formed notes too, so that something sounds whatever the events were.
+        for key in [45u8, 52, 57, 64] {
+            e.handle(Event::NoteOn { key, velocity: 1.0 });
+        }
+        render_checked(&mut e, 0.05)?;
+        for n in 0..(0.05 * fs) as usize {
+            e.set_patch(if n % 2 == 0 { &pa } else { &pb });
+            let y = e.tick();
+            prop_assert!(y.is_finite() && y.abs() <= OUTPUT_LIMIT, "sample {n}: {y}");
+        }
+        e.set_patch(&pb);
+        render_checked(&mut e, 0.05)?;
+        let (cents, level) = sings_normally(&mut e);
+        prop_assert!(cents.abs() < 5.0, "after the abuse, note 57 is {cents:.2} cents off");
+        let reference = reference_level();
+        prop_assert!((20.0 * (level / reference).log10()).abs() < 1.0, "level {level} vs {reference}");
+    }
+}
+
+#[test]
+fn non_finite_values_in_every_field_are_ignored() {
+    let fs = 48_000.0;
+    let plain = Patch::plain();
+    let mut e = Engine::new(plain, fs).unwrap();
+    e.handle(Event::NoteOn { key: 57, velocity: 0.8 });
+    for i in 0..NUMERIC_FIELDS {
+        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            let mut p = plain;
+            *numeric_fields(&mut p).swap_remove(i) = bad;
+            e.set_patch(&p);
+            assert_eq!(*e.patch(), plain, "field {i} = {bad} must leave the patch as it was");
+            for _ in 0..64 {
+                assert!(e.tick().is_finite());
+            }
+        }
+    }
+    for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        for ev in
+            [Event::NoteOn { key: 60, velocity: bad }, Event::PitchBend(bad), Event::ModWheel(bad)]
+        {
+            e.handle(ev);
+            for _ in 0..64 {
+                assert!(e.tick().is_finite(), "{ev:?}");
+            }
+        }
+    }
+}
+
+/// The rates a host may run at, Hz.
+const RATES_HZ: [f64; 10] =
+    [8000.0, 11025.0, 22050.0, 44100.0, 48000.0, 88200.0, 96000.0, 176400.0, 192000.0, 384000.0];
+
+/// Block sizes to split a render into, the last the largest a host is expected to use.
+const BLOCKS: [usize; 6] = [0, 1, 3, 64, 1024, 8192];
+
+/// A note sequence rendered in blocks of `block` samples (and empty calls for 0), with
+/// every event at its sample offset.
+fn render_in_blocks(patch: Patch, fs: f64, block: usize, seconds: f64) -> Vec<f32> {
+    let mut e = Engine::new(patch, fs).unwrap();
+    let n = (seconds * fs) as usize;
+    let at = |t: f64| (t * fs) as usize;
+    let events = [
+        (at(0.0), Event::NoteOn { key: 57, velocity: 0.9 }),
+        (at(0.05), Event::NoteOn { key: 64, velocity: 0.6 }),
+        (at(0.1), Event::PitchBend(0.5)),
+        (at(0.15), Event::NoteOff { key: 57 }),
+        (at(0.2), Event::NoteOff { key: 64 }),
+    ];
+    let mut out = vec![0.0f32; n];
+    let mut pos = 0;
+    let mut next = 0;
+    while pos < n {
+        while next < events.len() && events[next].0 <= pos {
+            e.handle(events[next].1);
+            next += 1;
+        }
+        let until_event = events.get(next).map_or(n, |ev| ev.0);
+        let len =
+            if block == 0 { until_event.min(n) - pos } else { block.min(until_event.min(n) - pos) };
+        if block == 0 {
+            // An empty call between two real ones changes nothing.
+            e.process(&mut []);
+        }
+        e.process(&mut out[pos..pos + len.max(1).min(n - pos)]);
+        pos += len.max(1).min(n - pos);
+    }
+    out
+}
+
+#[test]
+fn every_rate_and_block_size_gives_the_same_sound_in_tune() {
+    for fs in RATES_HZ {
+        let reference = render_in_blocks(Patch::plain(), fs, 1, 0.3);
+        for block in BLOCKS {
+            let out = render_in_blocks(Patch::plain(), fs, block, 0.3);
+            let worst =
+                reference.iter().zip(&out).map(|(a, b)| (a - b).abs()).fold(0.0f32, f32::max);
+            assert!(worst <= 1e-6, "{fs} Hz, blocks of {block}: differs by {worst}");
+        }
+        for key in [36u8, 60, 84] {
+            if midi_to_hz(f64::from(key)) * 4.0 > fs / 2.0 {
+                continue;
+            }
+            let mut e = Engine::new(Patch::plain(), fs).unwrap();
+            e.handle(Event::NoteOn { key, velocity: 0.8 });
+            let x: Vec<f64> = (0..(0.8 * fs) as usize).map(|_| e.tick()).collect();
+            let tail = &x[(0.3 * fs) as usize..];
+            let f = midi_to_hz(f64::from(key));
+            let hz = pitch_hz(tail, fs, f / 1.5, f * 1.5).expect("periodic");
+            let cents = 1200.0 * (hz / midi_to_hz(f64::from(key))).log2();
+            println!("{fs} Hz, note {key}: {cents:+.3} cents");
+            assert!(cents.abs() < 5.0, "{fs} Hz, note {key}: {cents} cents");
+        }
+    }
+}
+
+#[test]
+fn midi_abuse_neither_crashes_nor_allocates_nor_sticks() {
+    assert_counting();
+    let fs = 48_000.0;
+    let mut e = Engine::new(Patch { voices: 16, ..Patch::default() }, fs).unwrap();
+    let mut noise = Noise::new(0xAB05E);
+    let mut block = vec![0.0f32; 256];
+    let before = allocations();
+    // 10 000 events in one block.
+    for i in 0..10_000u32 {
+        e.handle(match i % 7 {
+            0 | 1 => Event::NoteOn { key: (i % 128) as u8, velocity: 1.0 },
+            2 => Event::NoteOff { key: ((i * 7) % 128) as u8 },
+            3 => Event::NoteOn { key: 60, velocity: 0.5 },
+            4 => Event::PitchBend(if i % 2 == 0 { 1.0 } else { -1.0 }),
+            5 => Event::Sustain(i % 3 == 0),
+            _ => random_event(&mut noise),
+        });
+    }
+    e.process(&mut block);
+    // Note-offs without note-ons, the same note twice, pedal games.
+    for key in 0..128u8 {
+        e.handle(Event::NoteOff { key });
+    }
+    for _ in 0..3 {
+        e.handle(Event::NoteOn { key: 62, velocity: 0.7 });
+    }
+    e.handle(Event::Sustain(true));
+    e.handle(Event::NoteOff { key: 62 });
+    e.process(&mut block);
+    assert!(block.iter().all(|v| v.is_finite()));
+    e.handle(Event::Sustain(false));
+    e.handle(Event::AllNotesOff);
+    assert_eq!(allocations() - before, 0, "MIDI handling allocated");
+    // Nothing sticks: after all-notes-off and the release, every voice is idle.
+    for _ in 0..(1.0 * fs / 256.0) as usize {
+        e.process(&mut block);
+    }
+    assert_eq!(e.active_voices(), 0, "a voice stuck after all-notes-off");
+    assert!(block.iter().all(|v| v.abs() < 1e-6), "silence after the release");
+    // All-sound-off silences at once.
+    e.handle(Event::NoteOn { key: 50, velocity: 1.0 });
+    e.process(&mut block);
+    e.handle(Event::AllSoundOff);
+    assert_eq!(e.active_voices(), 0);
+    e.process(&mut block);
+    assert!(block.iter().all(|v| v.abs() < 1e-3), "all-sound-off is immediate");
+}
+
+/// Length of the long run, s: quick by default, one hour with `FULCRUM_LONG_RUN_S=3600`.
+fn long_run_s() -> f64 {
+    std::env::var("FULCRUM_LONG_RUN_S").ok().and_then(|v| v.parse().ok()).unwrap_or(10.0)
+}
+
+#[test]
+fn a_long_run_with_random_automation_stays_finite_and_a_held_note_does_not_drift() {
+    let fs = 48_000.0;
+    let seconds = long_run_s();
+    let mut noise = Noise::new(0x10_4E);
+    let mut e = Engine::new(Patch { voices: 8, ..Patch::default() }, fs).unwrap();
+    let mut block = vec![0.0f32; 512];
+    let blocks = (seconds * fs / 512.0) as usize;
+    for i in 0..blocks {
+        if i % 40 == 0 {
+            // Up to 8 voices, so that the run is many times faster than real time.
+            let p = random_patch(&mut noise);
+            e.set_patch(&Patch { voices: p.voices.min(8), ..p });
+        }
+        if i % 4 == 0 {
+            e.handle(random_event(&mut noise));
+        }
+        e.process(&mut block);
+        assert!(block.iter().all(|v| v.is_finite() && f64::from(v.abs()) <= OUTPUT_LIMIT));
+    }
+    println!("rendered {seconds} s of random automation");
+
+    // A held note over the same length: its pitch at the end is its pitch at the start.
+    let mut e = Engine::new(Patch::plain(), fs).unwrap();
+    e.handle(Event::NoteOn { key: 57, velocity: 0.8 });
+    let window = (0.5 * fs) as usize;
+    let grab = |e: &mut Engine| -> Vec<f64> { (0..window).map(|_| e.tick()).collect() };
+    grab(&mut e);
+    let f = midi_to_hz(57.0);
+    let start = pitch_hz(&grab(&mut e), fs, f / 1.5, f * 1.5).unwrap();
+    for _ in 0..((seconds * fs) as usize).saturating_sub(2 * window) / 512 {
+        e.process(&mut block);
+    }
+    let end = pitch_hz(&grab(&mut e), fs, f / 1.5, f * 1.5).unwrap();
+    let drift = 1200.0 * (end / start).log2();
+    println!("held note 57 over {seconds} s: drift {drift:+.4} cents");
+    assert!(drift.abs() < 1.0, "pitch drifted {drift} cents");
+}
+
+#[test]
+fn every_glottis_parameter_at_both_ends_of_its_range_sounds_finite() {
+    let fs = 48_000.0;
+    for id in ParamId::ALL {
+        for value in [id.spec().min, id.spec().max] {
+            let mut p = Patch::default();
+            p.glottis.set(id, value).unwrap();
+            let mut e = Engine::new(p, fs).unwrap();
+            e.handle(Event::NoteOn { key: 57, velocity: 1.0 });
+            for _ in 0..(0.2 * fs) as usize {
+                let y = e.tick();
+                assert!(y.is_finite() && y.abs() <= OUTPUT_LIMIT, "{id:?} = {value}: {y}");
+            }
+        }
+    }
+}
