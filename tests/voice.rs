@@ -558,3 +558,27 @@ fn the_paper_drive_keeps_the_seesaw_amplitude_with_b_0() {
     println!("paper drive, B = 0.02 N·s/m: {late:.1} dBFS after 3 s");
     assert!(late < hi - 20.0);
 }
+
+#[test]
+fn tract_length_sweeps_do_not_click() {
+    let fs = 48_000.0;
+    for model in Model::ALL {
+        let mut p = patch_with(model);
+        let mut e = engine(p, fs);
+        note_on(&mut e, 50);
+        let steady = render(&mut e, SETTLED_S + 0.2);
+        let bound = max_step(&steady[(SETTLED_S * fs) as usize..]);
+        // ±2 cm around 17 cm twice a second, moved on every sample.
+        let swept: Vec<f64> = (0..(fs / 2.0) as usize)
+            .map(|i| {
+                p.tract_length_cm =
+                    17.0 + 2.0 * (2.0 * std::f64::consts::TAU * i as f64 / fs).sin();
+                e.set_patch(&p);
+                e.tick()
+            })
+            .collect();
+        let ratio = max_step(&swept) / bound;
+        println!("tract length sweep, {model}: largest step {ratio:.3} of the steady one");
+        assert!(ratio <= CLICK_RATIO, "{model}: a length sweep clicks ({ratio:.2})");
+    }
+}

@@ -77,12 +77,36 @@ impl From<TractError> for VoiceError {
     }
 }
 
-/// The three tracts of a voice, built once so that switching never allocates.
+/// Where a voice's sound is shaped: one of its tracts.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Slot {
+    /// One of the two tubes (two, so that a change of length can crossfade between them).
+    Tube(usize),
+    /// The formant filter.
+    Formant,
+    /// Radiation only.
+    None,
+}
+
+impl Slot {
+    fn kind(self) -> TractKind {
+        match self {
+            Self::Tube(_) => TractKind::Tube,
+            Self::Formant => TractKind::Formant,
+            Self::None => TractKind::None,
+        }
+    }
+}
+
+/// The tracts of a voice, built once so that switching never allocates: two tubes, the
+/// formant filter and the bypass.
 #[derive(Clone, Debug)]
 struct Tracts {
-    tube: Tract,
+    tubes: [Tract; 2],
     formant: Tract,
     none: Tract,
+    /// Length of each tube, cm.
+    tube_length_cm: [f64; 2],
 }
 
 impl Tracts {
@@ -91,29 +115,36 @@ impl Tracts {
         let mut tube = Tract::new(TractKind::Tube, fs_hz, vowel, &params)?;
         tube.set_tract_length_cm(length_cm)?;
         Ok(Self {
-            tube,
+            tubes: [tube.clone(), tube],
             formant: Tract::new(TractKind::Formant, fs_hz, vowel, &params)?,
             none: Tract::new(TractKind::None, fs_hz, vowel, &params)?,
+            tube_length_cm: [length_cm; 2],
         })
     }
 
     fn reset(&mut self) {
-        self.tube.reset();
+        self.tubes.iter_mut().for_each(Tract::reset);
         self.formant.reset();
         self.none.reset();
     }
 
-    fn get(&mut self, kind: TractKind) -> &mut Tract {
-        match kind {
-            TractKind::Tube => &mut self.tube,
-            TractKind::Formant => &mut self.formant,
-            TractKind::None => &mut self.none,
+    fn get(&mut self, slot: Slot) -> &mut Tract {
+        match slot {
+            Slot::Tube(i) => &mut self.tubes[i],
+            Slot::Formant => &mut self.formant,
+            Slot::None => &mut self.none,
         }
     }
 
     fn set_morph(&mut self, a: Vowel, b: Vowel, x: f64) {
-        self.tube.set_morph(a, b, x);
+        self.tubes.iter_mut().for_each(|t| t.set_morph(a, b, x));
         self.formant.set_morph(a, b, x);
+    }
+
+    fn set_tube_length_cm(&mut self, i: usize, cm: f64) {
+        // The engine passes only checked lengths.
+        let _ = self.tubes[i].set_tract_length_cm(cm);
+        self.tube_length_cm[i] = cm;
     }
 }
 
@@ -147,9 +178,13 @@ pub struct Voice {
     fs_hz: f64,
     source: VoiceSource,
     tracts: Tracts,
-    tract: TractKind,
-    previous_tract: TractKind,
+    tract: Slot,
+    previous_tract: Slot,
+    /// The tube in use (or last used).
+    tube_index: usize,
     tract_fade: f64,
+    /// The tube length asked for, cm; the sounding tube crossfades to it.
+    length_target_cm: f64,
     envelope: Envelope,
     noise: Noise,
     perturbation: Perturbation,
@@ -201,8 +236,10 @@ impl Voice {
             fs_hz,
             source,
             tracts,
-            tract: patch.tract,
-            previous_tract: patch.tract,
+            tract: slot_of(patch.tract, 0),
+            previous_tract: slot_of(patch.tract, 0),
+            tube_index: 0,
+            length_target_cm: patch.tract_length_cm,
             tract_fade: 0.0,
             envelope: Envelope::new(patch.attack_s, patch.release_s, fs_hz),
             noise: Noise::new(seed),
@@ -306,8 +343,8 @@ impl Voice {
         self.source.set_drive(patch.drive);
         self.source.set_quality(patch.quality);
         self.source.set_contact(patch.contact);
-        if patch.tract != self.tract {
-            self.switch_tract(patch.tract);
+        if patch.tract != self.tract.kind() {
+            self.switch_tract(slot_of(patch.tract, self.tube_index));
         }
         self.envelope.set_times(patch.attack_s, patch.release_s, self.fs_hz);
         self.pitch = OnePole::new(self.pitch.value(), patch.glide_s, self.fs_hz);
@@ -318,10 +355,29 @@ impl Voice {
         self.tracts.set_morph(a, b, x);
     }
 
-    /// Sets the tube length, cm.
+    /// Sets the tube length, cm. A sounding tube is not re-laid while it sounds (its
+    /// sections would jump when their whole number changes, a click): the voice
+    /// crossfades from it to its second tube, laid at the new length, and a length that
+    /// keeps moving is followed one crossfade after another.
     pub fn set_tract_length_cm(&mut self, cm: f64) {
-        // The engine passes only checked lengths.
-        let _ = self.tracts.tube.set_tract_length_cm(cm);
+        self.length_target_cm = cm;
+        if self.is_asleep() || !matches!(self.tract, Slot::Tube(_)) {
+            self.tracts.set_tube_length_cm(0, cm);
+            self.tracts.set_tube_length_cm(1, cm);
+        }
+    }
+
+    /// Starts a crossfade to the other tube at the length asked for, if the sounding
+    /// tube has another length and no crossfade is under way.
+    fn follow_length(&mut self) {
+        if let Slot::Tube(i) = self.tract {
+            if self.tract_fade == 0.0 && self.tracts.tube_length_cm[i] != self.length_target_cm {
+                let j = 1 - i;
+                self.tracts.set_tube_length_cm(j, self.length_target_cm);
+                self.tube_index = j;
+                self.switch_tract(Slot::Tube(j));
+            }
+        }
     }
 
     /// Whether the voice is asleep: idle, its tract rung out, so that [`tick`](Self::tick)
@@ -336,6 +392,7 @@ impl Voice {
     /// One output sample, Pa at the listener. Never allocates, locks or panics.
     #[inline]
     pub fn tick(&mut self, patch: &Patch, controls: &VoiceControls) -> f64 {
+        self.follow_length();
         if self.envelope.stage() == Stage::Idle && self.tract_fade == 0.0 {
             // Let the tract ring out after the source has stopped, then sleep.
             if self.quiet_samples >= DORMANT_SAMPLES {
@@ -421,12 +478,12 @@ impl Voice {
     /// Starts the crossfade to `kind`. A tract that is not sounding holds whatever it
     /// held when it was last left, so it starts again from silence, unless it is the one
     /// still fading out (then it carries on from where it is).
-    fn switch_tract(&mut self, kind: TractKind) {
-        if kind != self.previous_tract || self.tract_fade == 0.0 {
-            self.tracts.get(kind).reset();
+    fn switch_tract(&mut self, slot: Slot) {
+        if slot != self.previous_tract || self.tract_fade == 0.0 {
+            self.tracts.get(slot).reset();
         }
         self.previous_tract = self.tract;
-        self.tract = kind;
+        self.tract = slot;
         self.tract_fade = 1.0;
     }
 
@@ -462,6 +519,15 @@ impl Voice {
         let jitter = p.jitter.next(p.jitter_target);
         let shimmer_db = p.shimmer.next(p.shimmer_target);
         (jitter, (shimmer_db / 20.0 * core::f64::consts::LN_10).exp())
+    }
+}
+
+/// The slot for a tract kind, with tube `tube` for the tube.
+fn slot_of(kind: TractKind, tube: usize) -> Slot {
+    match kind {
+        TractKind::Tube => Slot::Tube(tube),
+        TractKind::Formant => Slot::Formant,
+        TractKind::None => Slot::None,
     }
 }
 
