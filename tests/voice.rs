@@ -10,7 +10,7 @@ use fulcrum_core::dsp::Noise;
 use fulcrum_core::engine::{Engine, Event};
 use fulcrum_core::glottis::Model;
 use fulcrum_core::tract::TractKind;
-use fulcrum_core::voice::{Drive, MAX_VOICES, Patch, Quality, midi_to_hz};
+use fulcrum_core::voice::{Drive, MAX_VOICES, Patch, Quality, VoiceMode, midi_to_hz};
 use fulcrum_core::vowel::Vowel;
 
 mod common;
@@ -580,5 +580,30 @@ fn tract_length_sweeps_do_not_click() {
         let ratio = max_step(&swept) / bound;
         println!("tract length sweep, {model}: largest step {ratio:.3} of the steady one");
         assert!(ratio <= CLICK_RATIO, "{model}: a length sweep clicks ({ratio:.2})");
+    }
+}
+
+#[test]
+fn legato_glides_to_an_overlapping_note_and_mono_jumps_with_one_voice() {
+    let fs = 48_000.0;
+    let (from, to) = (midi_to_hz(50.0), midi_to_hz(62.0));
+    for (mode, glides) in [(VoiceMode::Legato, true), (VoiceMode::Mono, false)] {
+        let mut e = engine(Patch { mode, glide_s: 0.1, ..Patch::plain() }, fs);
+        note_on(&mut e, 50);
+        render(&mut e, SETTLED_S);
+        note_on(&mut e, 62);
+        let x = render(&mut e, 1.2);
+        assert_eq!(e.active_voices(), 1, "{mode:?} plays one voice");
+        let window = &x[(0.04 * fs) as usize..(0.07 * fs) as usize];
+        let early = pitch_hz(window, fs, 140.0, 320.0).expect("periodic");
+        let late = pitch_hz(&x[(0.9 * fs) as usize..], fs, 140.0, 320.0).expect("periodic");
+        println!("{mode:?}: {early:.1} Hz 40–70 ms after the new note, {late:.2} Hz at the end");
+        assert!(cents(late, to).abs() < 5.0, "{mode:?} ends on the new note");
+        if glides {
+            // A glide of 0.1 s has covered about 40–50% of the way 40–70 ms in.
+            assert!(early > from * 1.05 && early < to * 0.9, "legato glides: {early}");
+        } else {
+            assert!(cents(early, to).abs() < 30.0, "mono jumps: {early}");
+        }
     }
 }
