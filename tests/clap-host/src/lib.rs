@@ -4,6 +4,7 @@
 
 use std::error::Error;
 use std::path::{Path, PathBuf};
+use std::sync::{Mutex, OnceLock};
 
 use clack_extensions::params::{ParamInfoBuffer, PluginParams};
 use clack_extensions::state::PluginState;
@@ -85,6 +86,32 @@ pub enum Ev {
     Midi([u8; 3]),
 }
 
+/// Loads the bundle once per process and keeps it loaded until the process exits.
+///
+/// Unloading a CLAP bundle while another test thread still runs plugin code (or while a
+/// thread the plugin started is still winding down) is a use-after-unload, so every
+/// instance shares this one entry and the bundle's code is never unmapped.
+fn entry(path: &Path) -> Result<PluginEntry, AnyError> {
+    static ENTRY: OnceLock<Mutex<Option<(PathBuf, PluginEntry)>>> = OnceLock::new();
+    let mut slot = ENTRY.get_or_init(|| Mutex::new(None)).lock().unwrap_or_else(|e| e.into_inner());
+    if let Some((loaded, entry)) = slot.as_ref() {
+        if loaded != path {
+            return Err(format!(
+                "{} is loaded; cannot also load {}",
+                loaded.display(),
+                path.display()
+            )
+            .into());
+        }
+        return Ok(entry.clone());
+    }
+    // SAFETY: loading a shared library runs its initialisers; this is the plugin under
+    // test, built from this repository.
+    let entry = unsafe { PluginEntry::load(path)? };
+    *slot = Some((path.to_owned(), entry.clone()));
+    Ok(entry)
+}
+
 /// A loaded plugin instance.
 pub struct Plugin {
     // Field order matters: the instance goes before the entry that holds its code.
@@ -98,9 +125,7 @@ impl Plugin {
     /// Loads the bundle and creates an instance of Fulcrum.
     pub fn load(path: &Path) -> Result<Self, AnyError> {
         let host_info = HostInfo::new("fulcrum-clap-host", "Fulcrum", "", "0.1.0")?;
-        // SAFETY: loading a shared library runs its initialisers; this is the plugin under
-        // test, built from this repository.
-        let entry = unsafe { PluginEntry::load(path)? };
+        let entry = entry(path)?;
         let factory = entry.get_plugin_factory().ok_or("no plugin factory")?;
         let descriptor = factory
             .plugin_descriptors()
@@ -118,8 +143,7 @@ impl Plugin {
 
     /// The descriptor's name and features, as `(name, features)`.
     pub fn describe(path: &Path) -> Result<(String, Vec<String>), AnyError> {
-        // SAFETY: as in `load`.
-        let entry = unsafe { PluginEntry::load(path)? };
+        let entry = entry(path)?;
         let factory = entry.get_plugin_factory().ok_or("no plugin factory")?;
         let d = factory.plugin_descriptors().next().ok_or("no plugin")?;
         let name = d.name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
