@@ -9,8 +9,9 @@
 use fulcrum_core::analysis::pitch_hz;
 use fulcrum_core::dsp::Noise;
 use fulcrum_core::engine::{Engine, Event};
+use fulcrum_core::formant_measure::{impulse_response, resonances_hz};
 use fulcrum_core::glottis::{Contact, Model, ParamId};
-use fulcrum_core::tract::TractKind;
+use fulcrum_core::tract::{Tract, TractKind, TractParams};
 use fulcrum_core::voice::{Drive, MAX_VOICES, OUTPUT_LIMIT, Patch, Quality, VoiceMode, midi_to_hz};
 use fulcrum_core::vowel::Vowel;
 use proptest::prelude::*;
@@ -383,6 +384,76 @@ fn every_glottis_parameter_at_both_ends_of_its_range_sounds_finite() {
                 let y = e.tick();
                 assert!(y.is_finite() && y.abs() <= OUTPUT_LIMIT, "{id:?} = {value}: {y}");
             }
+        }
+    }
+}
+
+/// Fraction of the rate below which formants are checked: above 0.4·fs the decimators
+/// roll off (their passband ends there) and the Nyquist frequency is near, so at 8 kHz only
+/// the formants below 3.2 kHz can be measured, and at 11.025 kHz those below 4.4 kHz.
+const FORMANT_BAND_PER_RATE: f64 = 0.4;
+
+/// F1–F3 of `vowel` through `kind` at `fs` (the resonance peaks below 5 kHz and below
+/// [`FORMANT_BAND_PER_RATE`]·fs of the impulse response, as `tests/vowels.rs` measures
+/// them), Hz.
+fn formants_hz(kind: TractKind, vowel: Vowel, fs: f64) -> Vec<f64> {
+    let mut tract = Tract::new(kind, fs, vowel, &TractParams::default()).unwrap();
+    let ir = impulse_response(|u| tract.tick(u), (0.5 * fs) as usize);
+    let top = (FORMANT_BAND_PER_RATE * fs).min(5000.0);
+    let mut f = resonances_hz(&ir, fs, top, true, 1.0);
+    f.truncate(3);
+    f
+}
+
+/// A held vowel keeps its pitch and its formants at every rate a host may run at, through
+/// the tube and through the formant filter: note 57 on /ɑ/ is within 5 cents (as in
+/// `every_rate_and_block_size_gives_the_same_sound_in_tune`), and F1, F2 and F3 of every
+/// vowel, measured from the tract's impulse response at that rate, are within 2% of their
+/// values at 48 kHz (the tolerance of `tests/vowels.rs`), each where it lies below
+/// [`FORMANT_BAND_PER_RATE`] of the rate: above that the decimators roll off and the
+/// Nyquist frequency is near, so at 8 kHz the formants above 3.2 kHz are not checked (F3
+/// of the tube's /ɔ/); from 11.025 kHz up all thirty are.
+#[test]
+fn a_held_vowel_keeps_its_pitch_and_formants_at_every_rate() {
+    let key = 57u8;
+    let f0 = midi_to_hz(f64::from(key));
+    let tracts = [TractKind::Tube, TractKind::Formant];
+    let reference: Vec<Vec<Vec<f64>>> = tracts
+        .iter()
+        .map(|&kind| Vowel::ALL.iter().map(|&v| formants_hz(kind, v, 48_000.0)).collect())
+        .collect();
+    for fs in RATES_HZ {
+        for (t, tract) in tracts.into_iter().enumerate() {
+            let mut e =
+                Engine::new(Patch { tract, vowel_a: Vowel::Aa, ..Patch::plain() }, fs).unwrap();
+            e.handle(Event::NoteOn { key, velocity: 0.8 });
+            let x: Vec<f64> = (0..(0.5 * fs) as usize).map(|_| e.tick()).collect();
+            let hz = pitch_hz(&x[(0.3 * fs) as usize..], fs, f0 / 1.5, f0 * 1.5).expect("periodic");
+            let cents = 1200.0 * (hz / f0).log2();
+            assert!(cents.abs() < 5.0, "{tract} at {fs} Hz: note {key} {cents:+.2} cents");
+            let (mut worst, mut checked, mut skipped) = ((0.0f64, String::new()), 0, Vec::new());
+            for (v, vowel) in Vowel::ALL.into_iter().enumerate() {
+                let got = formants_hz(tract, vowel, fs);
+                for (k, &want) in reference[t][v].iter().enumerate() {
+                    let name = format!("{vowel} F{}", k + 1);
+                    if want >= FORMANT_BAND_PER_RATE * fs {
+                        skipped.push(name);
+                        continue;
+                    }
+                    let error = (got.get(k).copied().unwrap_or(f64::NAN) - want).abs() / want;
+                    assert!(error < 0.02, "{tract} {name} at {fs} Hz: {got:?} vs {want:.1} Hz");
+                    checked += 1;
+                    if error > worst.0 {
+                        worst = (error, name);
+                    }
+                }
+            }
+            println!(
+                "{tract} at {fs} Hz: note {key} {cents:+.3} cents; {checked} formants within \
+                 {:.2}% of 48 kHz (worst {}), not checked: {skipped:?}",
+                100.0 * worst.0,
+                worst.1
+            );
         }
     }
 }

@@ -258,6 +258,13 @@ fn vowel_switches_do_not_click_and_change_the_sound() {
             let from = Patch { vowel_a: a, tract, ..Patch::plain() };
             let to = Patch { vowel_a: b, ..from };
             let (click, x) = switch_click(from, to, 55, fs);
+            // The glide passes through the shapes between the two vowels, whose own
+            // largest steps can exceed both ends' (the closure peaks depend on the phase
+            // of every harmonic): the steady reference is the largest of the two ends and
+            // the halfway shape.
+            let halfway = Patch { vowel_b: b, morph: 0.5, ..from };
+            let steady = click.steady.max(steady_step(halfway, fs, 55));
+            let click = Click { steady, ..click };
             check_click(&format!("vowel switch {a:?} -> {b:?} ({tract})"), &click);
             // After the switch the sound is that of the new vowel.
             let mut reference = engine(to, fs);
@@ -604,6 +611,110 @@ fn legato_glides_to_an_overlapping_note_and_mono_jumps_with_one_voice() {
             assert!(early > from * 1.05 && early < to * 0.9, "legato glides: {early}");
         } else {
             assert!(cents(early, to).abs() < 30.0, "mono jumps: {early}");
+        }
+    }
+}
+
+/// The most the discrete-time processing may delay the output behind the physics, host
+/// samples. The source at 4× comes out 1.2 samples late (its minimum-phase decimator's
+/// 1.95 samples, the least an 80 dB stopband from half the output rate allows, less the
+/// 0.75 by which its fold runs ahead; `VoiceSource::delay_samples`) and each tract's
+/// radiation by half a step: within 2 samples. Where the tube runs oversampled (at 44.1
+/// and 48 kHz), its own minimum-phase decimator adds 1.6 samples more, 3.1 in all. The
+/// linear-phase decimators before them made it 47.5 samples at 48 kHz.
+fn max_delay_samples(tube_decimates: bool) -> f64 {
+    if tube_decimates { 3.5 } else { 2.0 }
+}
+
+/// Delay of `x` behind `reference`, samples: the lag (within ±`max_lag`) of the largest
+/// cross-correlation, refined by a parabola through it and its neighbours.
+fn delay_behind(x: &[f64], reference: &[f64], max_lag: usize) -> f64 {
+    let n = x.len().min(reference.len());
+    let correlation = |lag: usize| -> f64 {
+        // x[i] against reference[i − (lag − max_lag)].
+        (max_lag..n - max_lag).map(|i| x[i] * reference[i + max_lag - lag]).sum()
+    };
+    let c: Vec<f64> = (0..=2 * max_lag).map(correlation).collect();
+    let best = (1..c.len() - 1).max_by(|&a, &b| c[a].total_cmp(&c[b])).expect("lags");
+    let (a, b, d) = (c[best - 1], c[best], c[best + 1]);
+    best as f64 - max_lag as f64 + 0.5 * (a - d) / (a - 2.0 * b + d)
+}
+
+/// `x`, sampled at `k` times a rate, at that rate: a zero-phase (symmetric) Blackman-
+/// windowed sinc low-pass at 0.45 of the lower rate, then every `k`-th sample.
+fn bring_down(x: &[f64], k: usize) -> Vec<f64> {
+    if k == 1 {
+        return x.to_vec();
+    }
+    let half = 64 * k as isize;
+    let fc = 0.45 / k as f64;
+    let pi = std::f64::consts::PI;
+    let mut h: Vec<f64> = (-half..=half)
+        .map(|j| {
+            let t = j as f64;
+            let sinc = if j == 0 { 2.0 * fc } else { (2.0 * pi * fc * t).sin() / (pi * t) };
+            let u = pi * t / half as f64;
+            sinc * (0.42 + 0.5 * u.cos() + 0.08 * (2.0 * u).cos())
+        })
+        .collect();
+    let sum: f64 = h.iter().sum();
+    h.iter_mut().for_each(|v| *v /= sum);
+    (0..x.len() / k)
+        .map(|n| {
+            let centre = (n * k) as isize;
+            h.iter()
+                .enumerate()
+                .filter_map(|(i, w)| {
+                    let at = usize::try_from(centre + half - i as isize).ok()?;
+                    x.get(at).map(|v| w * v)
+                })
+                .sum()
+        })
+        .collect()
+}
+
+/// The output's delay behind the note-on, measured against a render without any decimator
+/// by cross-correlation over the first 60 ms, is the delay the engine reports, within a
+/// quarter of a sample, and at most [`max_delay_samples`], at 44.1, 48 and 96 kHz through
+/// the tube and through the formant filter, for notes 45, 57 and 69.
+///
+/// The reference plays the same note from the same event with the source not oversampled
+/// (so with no decimator), and, for the tube, at the tube's internal rate (88.2 or 96
+/// kHz), where the tube has the same sections and needs no decimator; it is brought to the
+/// host rate with a zero-phase low-pass. Its own delay (the half step of the radiation at
+/// its rate) is added back, so that what is checked is the whole delay from the note-on,
+/// less the physics both renders share (the sound's travel through the tube).
+#[test]
+fn the_output_lags_the_note_on_by_the_reported_delay_of_a_few_samples() {
+    let plain = Quality { oversampling: 1, blamp: true };
+    for fs in [44_100.0, 48_000.0, 96_000.0] {
+        for tract in [TractKind::Tube, TractKind::Formant] {
+            let patch = Patch { tract, ..Patch::plain() };
+            let k = if tract == TractKind::Tube {
+                (fulcrum_core::tract::MIN_INTERNAL_RATE_HZ / fs).ceil().max(1.0) as usize
+            } else {
+                1
+            };
+            let limit = max_delay_samples(k > 1);
+            for key in [45, 57, 69] {
+                let mut e = engine(patch, fs);
+                let mut r = engine(Patch { quality: plain, ..patch }, k as f64 * fs);
+                note_on(&mut e, key);
+                note_on(&mut r, key);
+                let x = render(&mut e, 0.06);
+                let y = bring_down(&render(&mut r, 0.06), k);
+                let delay = delay_behind(&x, &y, 16) + r.delay_samples() / k as f64;
+                println!(
+                    "{tract} at {fs} Hz, note {key}: the output lags the note-on by {delay:.2} \
+                     samples (reported {:.2}, latency {})",
+                    e.delay_samples(),
+                    e.latency_samples()
+                );
+                let what = format!("{tract} at {fs} Hz, note {key}");
+                assert!((delay - e.delay_samples()).abs() < 0.25, "{what}: {delay}");
+                assert!(delay <= limit, "{what}: {delay} samples");
+                assert_eq!(e.latency_samples(), delay.round() as u32, "{what}");
+            }
         }
     }
 }

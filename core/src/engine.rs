@@ -8,6 +8,7 @@
 
 use crate::dsp::OnePole;
 use crate::glottis::{GlottisParams, ParamId};
+use crate::monitor::{Observer, ScopeFrame};
 use crate::tract::TRACT_LENGTH_RANGE_CM;
 use crate::voice::{
     MAX_VOICES, OUTPUT_FULL_SCALE_PA, OUTPUT_LIMIT, Patch, Stage, Voice, VoiceControls, VoiceError,
@@ -150,6 +151,21 @@ impl Engine {
     /// The voices (for inspection).
     pub fn voices(&self) -> &[Voice] {
         &self.voices
+    }
+
+    /// The delay the discrete-time processing adds between an event and its sound with
+    /// the patch in use, host samples, at low frequencies (see [`Voice::delay_samples`]):
+    /// 3.1 samples (0.07 ms) at 44.1 and 48 kHz with the default patch, 1.7 at 96 kHz. It
+    /// follows the patch's quality and tract.
+    pub fn delay_samples(&self) -> f64 {
+        // Every voice has the patch's quality and tract.
+        self.voices.first().map_or(0.0, Voice::delay_samples)
+    }
+
+    /// [`delay_samples`](Self::delay_samples) rounded to whole samples: the latency to
+    /// report to a host (3 at 44.1 and 48 kHz and 2 at 96 kHz with the default patch).
+    pub fn latency_samples(&self) -> u32 {
+        self.voices.first().map_or(0, Voice::latency_samples)
     }
 
     /// Number of voices sounding (not idle).
@@ -376,7 +392,14 @@ impl Engine {
     /// for a whole chunk, and a sleeping voice is skipped once per chunk instead of being
     /// visited on every sample.
     pub fn process(&mut self, out: &mut [f32]) {
+        self.process_observed(out, &mut ());
+    }
+
+    /// [`process`](Self::process), showing `observer` the glottis of the voice in focus
+    /// (see [`Observer`]) after each chunk. The output is the same as without it.
+    pub fn process_observed<O: Observer>(&mut self, out: &mut [f32], observer: &mut O) {
         let mut controls = [SampleControls::default(); CHUNK];
+        let mut frames = [ScopeFrame::default(); CHUNK];
         for chunk in out.chunks_mut(CHUNK) {
             let n = chunk.len();
             let mut tract_moves = false;
@@ -386,8 +409,9 @@ impl Engine {
             }
             let controls = &controls[..n];
             let p = &self.patch;
+            let focus = if O::ACTIVE { self.focus() } else { None };
             let mut out_pa = [0.0; CHUNK];
-            for v in &mut self.voices {
+            for (i, v) in self.voices.iter_mut().enumerate() {
                 if v.is_asleep() {
                     // A sleeping voice stays asleep until an event, and events come
                     // between calls; only the tract's moves reach it.
@@ -396,15 +420,33 @@ impl Engine {
                     }
                     continue;
                 }
-                for (c, o) in controls.iter().zip(&mut out_pa) {
+                let record = focus == Some(i);
+                let key = v.key().unwrap_or(0);
+                for ((c, o), f) in controls.iter().zip(&mut out_pa).zip(&mut frames) {
                     c.apply_tract_moves(v, p);
                     *o += v.tick(p, &c.voice);
+                    if record {
+                        *f = ScopeFrame::of(&v.glottal_state(), key);
+                    }
                 }
             }
             for ((o, c), y) in chunk.iter_mut().zip(controls).zip(out_pa) {
                 *o = output_sample(c.gain, y) as f32;
             }
+            if focus.is_some() {
+                observer.frames(&frames[..n]);
+            }
         }
+    }
+
+    /// The voice in focus: the newest one not idle.
+    fn focus(&self) -> Option<usize> {
+        self.voices
+            .iter()
+            .enumerate()
+            .filter(|(_, v)| v.stage() != Stage::Idle && !v.is_asleep())
+            .max_by_key(|(_, v)| v.age())
+            .map(|(i, _)| i)
     }
 }
 

@@ -44,9 +44,11 @@ pub(crate) fn fft(re: &mut [f64], im: &mut [f64]) {
     let mut len = 2;
     while len <= n {
         let w = -2.0 * PI / len as f64;
-        for start in (0..n).step_by(len) {
-            for k in 0..len / 2 {
-                let (s, c) = (w * k as f64).sin_cos();
+        // Each twiddle factor once per stage, for every butterfly that uses it (the
+        // butterflies of a stage are independent, so their order does not matter).
+        for k in 0..len / 2 {
+            let (s, c) = (w * k as f64).sin_cos();
+            for start in (0..n).step_by(len) {
                 let (a, b) = (start + k, start + k + len / 2);
                 let (xr, xi) = (re[b] * c - im[b] * s, re[b] * s + im[b] * c);
                 re[b] = re[a] - xr;

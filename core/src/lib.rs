@@ -9,6 +9,7 @@ pub mod dsp;
 pub mod engine;
 pub mod formant_measure;
 pub mod glottis;
+pub mod monitor;
 pub mod paper;
 pub mod preset;
 pub mod simulate;

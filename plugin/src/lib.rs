@@ -8,15 +8,19 @@
 // has none.
 #![allow(unsafe_code)]
 
+mod editor;
+pub mod monitor;
 pub mod params;
 
 use std::num::NonZeroU32;
 use std::sync::Arc;
 
 use fulcrum_core::engine::{Engine, Event};
-use fulcrum_core::preset;
 use fulcrum_core::voice::Patch;
 use nice_plug::prelude::*;
+use nice_plug_egui::{EguiEditor, EguiEditorState};
+
+use monitor::{EditorLink, KeyEvent, KeyReader, ScopeWriter};
 
 pub use params::{FulcrumParams, PresetChoice};
 
@@ -33,21 +37,32 @@ pub struct Fulcrum {
     engine: Option<Engine>,
     /// The patch last given to the engine.
     patch: Patch,
+    /// The scope's audio-side end.
+    scope: ScopeWriter,
+    /// The on-screen keyboard's audio-side end.
+    keys: KeyReader,
+    /// The editor's ends and the meters.
+    link: EditorLink,
+    /// The editor's size and whether it is open.
+    editor_state: Arc<EguiEditorState>,
+    /// The latency last reported to the host, samples.
+    latency: u32,
 }
 
 impl Default for Fulcrum {
     fn default() -> Self {
-        let mut presets = [Patch::default(); PresetChoice::ALL.len()];
-        for (slot, choice) in presets.iter_mut().zip(PresetChoice::ALL) {
-            if let Some(found) = choice.factory_id().and_then(preset::find) {
-                *slot = found.preset.patch;
-            }
-        }
+        let presets = PresetChoice::ALL.map(PresetChoice::patch);
+        let (scope, keys, link) = monitor::link();
         Self {
             params: Arc::new(FulcrumParams::default()),
             presets,
             engine: None,
             patch: Patch::default(),
+            scope,
+            keys,
+            link,
+            editor_state: editor::default_state(),
+            latency: 0,
         }
     }
 }
@@ -107,12 +122,16 @@ impl Plugin for Fulcrum {
     const MIDI_INPUT: MidiConfig = MidiConfig::MidiCCs;
     const SAMPLE_ACCURATE_AUTOMATION: bool = true;
 
-    type Editor = ();
+    type Editor = EguiEditor<editor::App>;
     type SysExMessage = ();
     type BackgroundTask = ();
 
     fn params(&self) -> Arc<dyn Params> {
         self.params.clone()
+    }
+
+    fn editor(&mut self, _async_executor: AsyncExecutor<Self>) -> Option<Self::Editor> {
+        editor::create(self.params.clone(), self.link.clone(), self.editor_state.clone())
     }
 
     /// Old states lack the parameters added since: those take their defaults (rather
@@ -131,11 +150,15 @@ impl Plugin for Fulcrum {
         &mut self,
         _layout: &AudioIOLayout,
         config: &BufferConfig,
-        _context: &mut impl ActivateContext<Self>,
+        context: &mut impl ActivateContext<Self>,
     ) -> bool {
         self.patch = self.current_patch(0);
         match Engine::new(self.patch, f64::from(config.sample_rate)) {
             Ok(engine) => {
+                // The decimators' few samples (3 at 44.1 and 48 kHz by default), so that
+                // the host lines the notes up with the rest of the project.
+                self.latency = engine.latency_samples();
+                context.set_latency_samples(self.latency);
                 self.engine = Some(engine);
                 true
             }
@@ -176,6 +199,15 @@ impl Plugin for Fulcrum {
             self.patch = patch;
             engine.set_patch(&patch);
         }
+        // Keys from the editor's keyboard sound at the block's start.
+        while let Some(key) = self.keys.pop() {
+            engine.handle(match key {
+                KeyEvent::On(key, velocity) => Event::NoteOn { key, velocity: f64::from(velocity) },
+                KeyEvent::Off(key) => Event::NoteOff { key },
+            });
+        }
+        // The scope is fed only while someone looks.
+        let observe = self.editor_state.is_open();
         let mut next = context.next_event();
         let mut pos = 0;
         while pos < samples {
@@ -195,7 +227,11 @@ impl Plugin for Fulcrum {
                 self.patch = patch;
                 engine.set_patch(&patch);
             }
-            engine.process(&mut first[pos..end]);
+            if observe {
+                engine.process_observed(&mut first[pos..end], &mut self.scope);
+            } else {
+                engine.process(&mut first[pos..end]);
+            }
             pos = end;
         }
         // Events past the block's end (none should be) take effect now.
@@ -208,7 +244,15 @@ impl Plugin for Fulcrum {
         for channel in rest.iter_mut() {
             channel.copy_from_slice(first);
         }
-        let sounding = engine.active_voices() > 0;
+        // Quality and tract set the latency; the host hears of a change.
+        let latency = engine.latency_samples();
+        if latency != self.latency {
+            self.latency = latency;
+            context.set_latency_samples(latency);
+        }
+        let voices = engine.active_voices();
+        self.link.meters.record(first, voices, engine.sample_rate_hz() as f32);
+        let sounding = voices > 0;
         self.engine = Some(engine);
         if sounding { ProcessStatus::KeepAlive } else { ProcessStatus::Normal }
     }

@@ -72,6 +72,11 @@ impl PresetChoice {
     pub const ALL: [Self; 7] =
         [Self::Init, Self::Fig3, Self::Table2, Self::Bass, Self::Tenor, Self::Whisper, Self::Choir];
 
+    /// The patch this choice starts from. Reads the preset's file: allocates.
+    pub fn patch(self) -> Patch {
+        self.factory_id().and_then(preset::find).map_or_else(Patch::default, |f| f.preset.patch)
+    }
+
     /// The factory preset's short name (`None` for Init).
     pub const fn factory_id(self) -> Option<&'static str> {
         match self {
@@ -205,7 +210,8 @@ impl VowelChoice {
         Vowel::ALL[self as usize]
     }
 
-    fn of(v: Vowel) -> Self {
+    /// The choice of a vowel.
+    pub fn of(v: Vowel) -> Self {
         Self::ALL[v.index()]
     }
 }
@@ -595,6 +601,24 @@ impl FulcrumParams {
     /// default put over it. Vibrato rate and depth are read from their smoothers, advanced
     /// by `steps` samples (0 reads the current value). Never allocates.
     pub fn patch(&self, base: &Patch, steps: u32) -> Patch {
+        let e = &self.expression;
+        // The smoothers advance whether or not the value overrides the preset.
+        let rate = e.vibrato_rate_hz.smoothed.next_step(steps);
+        let depth = e.vibrato_depth_cents.smoothed.next_step(steps);
+        self.patch_with_vibrato(base, rate, depth)
+    }
+
+    /// The patch the parameters aim at (vibrato at its target, not its smoothed value),
+    /// over the selected preset: for display. Reads the preset's file, so it allocates;
+    /// never call it on the audio thread.
+    pub fn target_patch(&self) -> Patch {
+        let base = self.preset().patch();
+        let e = &self.expression;
+        self.patch_with_vibrato(&base, e.vibrato_rate_hz.value(), e.vibrato_depth_cents.value())
+    }
+
+    /// [`patch`](Self::patch) with the vibrato's rate (Hz) and depth (cents) given.
+    fn patch_with_vibrato(&self, base: &Patch, rate: f32, depth: f32) -> Patch {
         let mut p = *base;
         /// `$param` moved from its default sets `$field` to `$value` (of `v`, its value).
         macro_rules! over {
@@ -639,9 +663,6 @@ impl FulcrumParams {
         over!(t.morph, |v| p.morph => f64::from(v));
         let e = &self.expression;
         over!(e.breathiness, |v| p.breathiness => f64::from(v));
-        // The smoothers advance whether or not the value overrides the preset.
-        let rate = e.vibrato_rate_hz.smoothed.next_step(steps);
-        let depth = e.vibrato_depth_cents.smoothed.next_step(steps);
         over!(e.vibrato_rate_hz, |_v| p.vibrato_rate_hz => f64::from(rate));
         over!(e.vibrato_depth_cents, |_v| p.vibrato_depth_cents => f64::from(depth));
         over!(e.vibrato_delay_s, |v| p.vibrato_delay_s => f64::from(v));

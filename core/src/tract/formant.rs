@@ -149,6 +149,14 @@ impl FormantFilter {
         self.fs_hz
     }
 
+    /// What the discretisation delays the sound by at low frequencies, samples: the half
+    /// sample of the first difference that radiates the flow. The resonators, discretised
+    /// with the trapezoidal rule, add no delay of their own (the rule maps the analogue
+    /// filter's phase onto a warped frequency axis; their group delay is the resonances').
+    pub fn delay_samples(&self) -> f64 {
+        0.5
+    }
+
     /// Current resonator frequencies F1–F5, Hz.
     pub fn frequencies_hz(&self) -> [f64; RESONATORS] {
         self.freq

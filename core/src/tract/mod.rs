@@ -30,7 +30,8 @@
 //!   the arithmetic mean fills in narrow constrictions where the grid does not fall on
 //!   the table's boundaries (with it, /u/ F2 moved by 2.8% between 48 and 192 kHz);
 //! - the flow is interpolated linearly up to the internal rate and the output decimated
-//!   with a Kaiser-windowed sinc low-pass (flat to 0.4·fs, −80 dB above 0.5·fs);
+//!   with a minimum-phase Kaiser-windowed sinc low-pass (flat to 0.4·fs, −80 dB above
+//!   0.51·fs, delaying by 1.6–2.0 host samples; see [`crate::dsp::Decimator`]);
 //! - every loss and boundary is defined in continuous time (bandwidths in Hz, the lip
 //!   load by its impedance, bilinear transform), not per sample.
 //!
@@ -228,6 +229,11 @@ impl Bypass {
     pub fn reset(&mut self) {
         self.radiate.reset();
     }
+
+    /// The half sample by which the first difference delays the radiated pressure.
+    pub fn delay_samples(&self) -> f64 {
+        0.5
+    }
 }
 
 impl Tract {
@@ -303,6 +309,17 @@ impl Tract {
                 *b = Bypass::new(fs_hz, b.radiation)?;
                 Ok(())
             }
+        }
+    }
+
+    /// What the discretisation delays the sound by at low frequencies, host samples (see
+    /// [`Tube::delay_samples`], [`FormantFilter::delay_samples`]); the physics of the
+    /// tract, its resonances and the sound's travel through the tube, is not counted.
+    pub fn delay_samples(&self) -> f64 {
+        match self {
+            Self::Tube(t) => t.delay_samples(),
+            Self::Formant(f) => f.delay_samples(),
+            Self::None(b) => b.delay_samples(),
         }
     }
 

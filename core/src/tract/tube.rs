@@ -222,6 +222,18 @@ impl Tube {
         self.n
     }
 
+    /// What the discretisation delays the sound by at low frequencies, host samples: the
+    /// decimator's group delay at 0 Hz and the half step of the first difference that
+    /// radiates the flow (`u[n] − u[n−1]` is the derivative at `n − ½`). The linear
+    /// interpolation up to the internal rate adds none: its last step of each host sample
+    /// is that sample. The time the sound takes through the tube, L/c (0.49 ms at 17 cm),
+    /// is the tube's physics and is not counted. 1.9 samples at 44.1 and 48 kHz (internal
+    /// rate 2×), 0.5 at 96 kHz and above (no decimator).
+    pub fn delay_samples(&self) -> f64 {
+        let decimator = self.decimator.as_ref().map_or(0.0, Decimator::delay_samples);
+        (decimator + 0.5) / self.factor as f64
+    }
+
     /// Changes the host sample rate: rebuilds the tube (allocates), keeping the
     /// parameters and shape, with silence inside.
     pub fn set_sample_rate(&mut self, fs_hz: f64) -> Result<(), TractError> {

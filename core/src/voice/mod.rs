@@ -136,6 +136,14 @@ impl Tracts {
         }
     }
 
+    fn peek(&self, slot: Slot) -> &Tract {
+        match slot {
+            Slot::Tube(i) => &self.tubes[i],
+            Slot::Formant => &self.formant,
+            Slot::None => &self.none,
+        }
+    }
+
     fn set_morph(&mut self, a: Vowel, b: Vowel, x: f64) {
         self.tubes.iter_mut().for_each(|t| t.set_morph(a, b, x));
         self.formant.set_morph(a, b, x);
@@ -296,6 +304,30 @@ impl Voice {
     /// The source (for inspection).
     pub const fn source(&self) -> &VoiceSource {
         &self.source
+    }
+
+    /// The delay the discrete-time processing adds to the voice at low frequencies, host
+    /// samples: from the fold's motion (and so from a note-on) to the output, the source's
+    /// ([`VoiceSource::delay_samples`]) plus its tract's ([`Tract::delay_samples`]). What
+    /// the physics takes, the sound's travel through the tube (L/c, 0.49 ms at 17 cm) and
+    /// the build-up of its resonances, belongs to the instrument and is not counted. With
+    /// the default quality (4×): 3.1 samples through the tube at 44.1 and 48 kHz, 1.7 at
+    /// 96 kHz, 1.7 through the formant filter at any rate (measured from the output by
+    /// `tests/voice.rs`); the linear-phase decimators before made it 47.5 at 48 kHz.
+    pub fn delay_samples(&self) -> f64 {
+        self.source.delay_samples() + self.tracts.peek(self.tract).delay_samples()
+    }
+
+    /// [`delay_samples`](Self::delay_samples) rounded to whole samples: the latency to
+    /// report to a host.
+    pub fn latency_samples(&self) -> u32 {
+        // A few samples: the cast cannot truncate.
+        self.delay_samples().round() as u32
+    }
+
+    /// The glottis's state after the latest sample (see [`VoiceSource::observe`]).
+    pub const fn glottal_state(&self) -> crate::GlottalSample {
+        self.source.observe()
     }
 
     /// Starts `key` at `velocity` (0–1). `glide` keeps the pitch gliding from the current

@@ -48,7 +48,9 @@
 //! Each corner is located between two samples from the exit displacement and corrected
 //! with the two-point polynomial band-limited ramp (polyBLAMP) of Esqueda, Välimäki &
 //! Bilbao (2016), scaled by the slope change; optionally the whole source runs
-//! oversampled and is decimated with a windowed-sinc low-pass.
+//! oversampled and is decimated with a minimum-phase windowed-sinc low-pass
+//! ([`Decimator`]), so that the flow comes out about a sample late, not half the filter's
+//! length ([`VoiceSource::delay_samples`]).
 
 use crate::dsp::Decimator;
 use crate::glottis::{Contact, GlottalSample, Glottis, GlottisParams, Model, ParamId};
@@ -405,6 +407,21 @@ impl VoiceSource {
         self.warp
     }
 
+    /// When the flow comes out, against when it happens, at low frequencies, output
+    /// samples. Each [`tick`](Self::tick) steps the fold through the coming sample, from
+    /// `n/fs` to `(n + 1)/fs` with the controls of sample n, and returns its flow held back
+    /// one (oversampled) step for the polyBLAMP, that of `(n + 1 − 1/os)/fs`, through the
+    /// decimator, whose group delay at 0 Hz is `d` input samples: the flow of sample n is
+    /// that of `n/fs + ((1 + d)/os − 1)/fs`. 0 without oversampling, 1.1 samples at 2×
+    /// (d = 3.3), 1.2 at the default 4× (d = 7.8) and 1.15 at 8× (d = 16.2); the
+    /// linear-phase decimator this replaced made it 23.2 at 4×.
+    pub fn delay_samples(&self) -> f64 {
+        let os = self.settings.quality.oversampling.max(1);
+        let decimator =
+            if os > 1 { self.decimators[decimator_index(os)].delay_samples() } else { 0.0 };
+        (1.0 + decimator) / os as f64 - 1.0
+    }
+
     /// Runs the fold at rest for a short while at `ps_pa` to learn its own pitch, then
     /// returns it to rest. No allocation; used at construction and after large changes.
     pub fn calibrate(&mut self, ps_pa: f64) {
@@ -497,6 +514,12 @@ impl VoiceSource {
             self.fold.glottis.set_contact(contact);
             self.fading.glottis.set_contact(contact);
         }
+    }
+
+    /// The fold's state after its latest (oversampled) step: X1, X2, the areas and U of
+    /// the model that is sounding. For display; the output is [`tick`](Self::tick)'s.
+    pub const fn observe(&self) -> GlottalSample {
+        self.fold.last
     }
 
     /// One output sample of glottal flow, m³/s. Never allocates, locks or panics.

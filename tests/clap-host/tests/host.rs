@@ -319,10 +319,15 @@ fn corrupt_and_old_states_load_without_a_crash() {
     let _ = p.render(frames(0.01), &[(0, Ev::Set(k.id, 0.7)), (0, Ev::Set(ps.id, 0.9))]).unwrap();
     let saved = p.save().unwrap();
 
-    // Garbage, truncated and empty states are refused; the plugin keeps playing.
+    // Garbage, truncated and empty states are refused (the host learns that the load
+    // failed); a new instance, as a host makes to load a project, stays at its defaults
+    // and plays.
     for bad in [&b"\x05\0\0\0\0\0\0\0{{{{{"[..], &saved[..saved.len() / 2], &[], &[0xFF; 8]] {
         let mut q = plugin();
         assert!(q.load_state(bad).is_err(), "accepted {bad:?}");
+        for param in [&k, &ps, &gain] {
+            assert_eq!(q.value(param.id), Some(param.default), "{} after {bad:?}", param.name);
+        }
         let out = q.render(frames(0.3), &phrase()).unwrap();
         assert!(rms(&out) > 1e-3 && out.iter().all(|v| v.is_finite()));
     }

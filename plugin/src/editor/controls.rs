@@ -1,0 +1,170 @@
+//! Controls for every parameter, grouped as the host shows them, the preset menu and the
+//! meters.
+
+use std::sync::atomic::Ordering;
+
+use egui::{ComboBox, RichText, Ui};
+use fulcrum_core::preset;
+use nice_plug::context::gui::GuiContext;
+use nice_plug::params::internals::ParamPtr;
+use nice_plug::prelude::Params;
+use nice_plug_egui::widgets::ParamSlider;
+use nice_plug_egui::widgets::generic_ui::ParamWidget;
+
+use crate::monitor::Meters;
+use crate::params::{FulcrumParams, PresetChoice};
+
+/// Stepped parameters with at most this many values get a menu instead of a slider.
+const MENU_STEPS: usize = 12;
+
+/// The groups, open or closed at first.
+const GROUPS: [(&str, bool); 5] = [
+    ("Glottis", true),
+    ("Vowel and tract", true),
+    ("Expression", false),
+    ("Envelope and voices", false),
+    ("Output", false),
+];
+
+/// Every parameter but the preset, under collapsible group headers.
+pub fn all(ui: &mut Ui, params: &FulcrumParams, gui: &GuiContext) {
+    let map = params.param_map();
+    egui::ScrollArea::vertical().auto_shrink([false, false]).show(ui, |ui| {
+        for (group, open) in GROUPS {
+            egui::CollapsingHeader::new(RichText::new(group).strong()).default_open(open).show(
+                ui,
+                |ui| {
+                    egui::Grid::new(group).num_columns(2).spacing([8.0, 4.0]).show(ui, |ui| {
+                        for (_, ptr, _) in map.iter().filter(|(_, _, g)| g == group) {
+                            row(ui, *ptr, gui);
+                            ui.end_row();
+                        }
+                    });
+                },
+            );
+        }
+    });
+}
+
+/// A label and a control for one parameter.
+fn row(ui: &mut Ui, ptr: ParamPtr, gui: &GuiContext) {
+    // SAFETY: `ptr` comes from `param_map` of the parameters this editor holds an `Arc`
+    // of, so it points to a live parameter for the whole call.
+    let (name, steps) = unsafe { (ptr.name().to_owned(), ptr.step_count()) };
+    ui.label(name);
+    match steps {
+        Some(n) if n <= MENU_STEPS => menu(ui, ptr, n, gui),
+        _ => {
+            let setter = gui.param_setter();
+            // SAFETY: as above.
+            unsafe { Slider.add_widget_raw(ui, &ptr, &setter) };
+        }
+    }
+}
+
+/// nice-plug-egui's slider (drag, double-click for the default, type a value).
+struct Slider;
+
+impl ParamWidget for Slider {
+    fn add_widget<P: nice_plug::prelude::Param>(
+        &self,
+        ui: &mut Ui,
+        param: &P,
+        setter: &nice_plug::prelude::ParamSetter,
+    ) {
+        ui.add(ParamSlider::for_param(param, setter).with_width(150.0));
+    }
+}
+
+/// A drop-down menu over the `steps + 1` values of a stepped parameter.
+fn menu(ui: &mut Ui, ptr: ParamPtr, steps: usize, gui: &GuiContext) {
+    // SAFETY: `ptr` is live (see `row`).
+    let (name, current) = unsafe { (ptr.name().to_owned(), ptr.unmodulated_normalized_value()) };
+    let value_at = |i: usize| if steps == 0 { 0.0 } else { i as f32 / steps as f32 };
+    // SAFETY: as above.
+    let text = |v: f32| unsafe { ptr.normalized_value_to_string(v, true) };
+    let mut chosen = None;
+    ComboBox::from_id_salt(name).width(150.0).selected_text(text(current)).show_ui(ui, |ui| {
+        for i in 0..=steps {
+            let v = value_at(i);
+            if ui.selectable_label((v - current).abs() < 1e-4, text(v)).clicked() {
+                chosen = Some(v);
+            }
+        }
+    });
+    if let Some(v) = chosen {
+        set(gui, ptr, v);
+    }
+}
+
+/// Sets a parameter as a user gesture, so the host records it.
+fn set(gui: &GuiContext, ptr: ParamPtr, normalized: f32) {
+    // SAFETY: `ptr` is a live parameter of this plugin (see `row`).
+    unsafe {
+        gui.raw_begin_set_parameter(ptr);
+        gui.raw_set_parameter_normalized(ptr, normalized);
+        gui.raw_end_set_parameter(ptr);
+    }
+}
+
+/// The preset menu: choosing a preset sets every parameter to its value, so the host's
+/// knobs show the preset (and the preset parameter names it).
+pub fn preset_menu(ui: &mut Ui, params: &FulcrumParams, gui: &GuiContext) {
+    let current = params.preset();
+    let name = |c: PresetChoice| {
+        c.factory_id()
+            .and_then(preset::find)
+            .map_or_else(|| "Init".to_owned(), |f| f.preset.name.clone())
+    };
+    ui.label("Preset");
+    let mut chosen = None;
+    ComboBox::from_id_salt("preset").width(200.0).selected_text(name(current)).show_ui(ui, |ui| {
+        for c in PresetChoice::ALL {
+            if ui.selectable_label(c == current, name(c)).clicked() {
+                chosen = Some(c);
+            }
+        }
+    });
+    if let Some(c) = chosen {
+        apply_preset(params, c, gui);
+    }
+}
+
+/// Sets every parameter to the value `choice` gives it.
+pub fn apply_preset(params: &FulcrumParams, choice: PresetChoice, gui: &GuiContext) {
+    let patch = choice.patch();
+    // Parameters whose defaults are the preset's values: their default positions are the
+    // targets.
+    let targets = FulcrumParams::new(&patch).param_map();
+    for (id, ptr, _) in params.param_map() {
+        let target = if id == "preset" {
+            // SAFETY: `ptr` is a live parameter of `params`.
+            let steps = unsafe { ptr.step_count() }.unwrap_or(1).max(1);
+            let index = PresetChoice::ALL.iter().position(|c| *c == choice).unwrap_or(0);
+            index as f32 / steps as f32
+        } else if let Some((_, t, _)) = targets.iter().find(|(i, _, _)| *i == id) {
+            // SAFETY: `t` points into `targets`, alive for this loop.
+            unsafe { t.default_normalized_value() }
+        } else {
+            continue;
+        };
+        set(gui, ptr, target);
+    }
+}
+
+/// Output level, voices sounding and the sample rate.
+pub fn meters(ui: &mut Ui, meters: &Meters, fs_hz: f32) {
+    let peak = meters.peak.load(Ordering::Relaxed);
+    let db = 20.0 * peak.max(1e-6).log10();
+    let fill = ((db + 60.0) / 60.0).clamp(0.0, 1.0);
+    ui.label("Output");
+    ui.add(egui::ProgressBar::new(fill).desired_width(140.0).text(if peak > 0.0 {
+        format!("{db:.1} dBFS")
+    } else {
+        "silent".to_owned()
+    }));
+    ui.label(format!("voices {}", meters.voices.load(Ordering::Relaxed)));
+    if fs_hz > 0.0 {
+        ui.label(format!("{:.1} kHz", fs_hz / 1000.0));
+    }
+}

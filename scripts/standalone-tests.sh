@@ -1,0 +1,109 @@
+#!/usr/bin/env bash
+# Tests the standalone app for real, headless:
+#   1. JACK: `jackd --no-realtime -d dummy`, the standalone on it, a MIDI note looped by
+#      `jack_midiseq`, the output recorded by `jack_rec` and checked for pitch and release
+#      (tests/standalone/check_recording.py);
+#   2. the editor under Xvfb, the on-screen keyboard played with computer keys (xdotool):
+#      a screenshot is taken, checked not to be blank, and saved;
+# both with the debug build and `assert_process_allocs`: an allocation in the audio
+# callback, with the editor open and a note sounding, aborts the app and fails the test.
+# Needs (Debian): jackd2, xvfb, xdotool, imagemagick, libasound2-dev, libjack-jackd2-dev,
+# and python3 with numpy (FULCRUM_VENV, as for the plugin tests).
+# Output: "${CARGO_TARGET_DIR:-target}/standalone-tests/" (recording, screenshot, logs).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+target="${CARGO_TARGET_DIR:-$PWD/target}"
+export CARGO_TARGET_DIR="$target"
+out="$target/standalone-tests"
+rm -rf "$out"
+mkdir -p "$out"
+venv="${FULCRUM_VENV:-$target/plugin-venv}"
+if [ ! -x "$venv/bin/python" ]; then
+  python3 -m venv "$venv"
+fi
+"$venv/bin/pip" install --quiet --disable-pip-version-check numpy
+
+echo "== build the standalone (debug, assert_process_allocs)"
+cargo build -p fulcrum-standalone --features assert_process_allocs
+app="$target/debug/fulcrum-standalone"
+
+pids=()
+cleanup() {
+  for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done
+  wait 2>/dev/null || true
+}
+trap cleanup EXIT
+
+# Waits up to $2 s for the command $1 to succeed.
+wait_for() {
+  for _ in $(seq 1 $((${2} * 10))); do
+    if eval "$1" >/dev/null 2>&1; then return 0; fi
+    sleep 0.1
+  done
+  echo "timed out waiting for: $1" >&2
+  return 1
+}
+
+# Fails if process $1 (named $2) has exited.
+alive() {
+  if ! kill -0 "$1" 2>/dev/null; then
+    echo "FAIL: $2 has exited (see $out/*.log)" >&2
+    tail -20 "$out/$2.log" >&2 || true
+    exit 1
+  fi
+}
+
+display=":${FULCRUM_XVFB_DISPLAY:-97}"
+echo "== Xvfb on $display"
+Xvfb "$display" -screen 0 1280x860x24 -nolisten tcp >"$out/xvfb.log" 2>&1 &
+pids+=($!)
+export DISPLAY="$display"
+wait_for "xdpyinfo -display $display || xdotool getmouselocation" 10
+
+echo "== JACK: a looped note in, a recording out"
+export JACK_NO_AUDIO_RESERVATION=1
+export JACK_DEFAULT_SERVER="fulcrum-test-$$"
+jackd --no-realtime -d dummy -r 48000 -p 256 >"$out/jackd.log" 2>&1 &
+pids+=($!)
+wait_for "jack_lsp" 10
+# Key 57 (A3, 220 Hz) held for 2 s of a 4 s loop.
+jack_midiseq seq 192000 0 57 96000 >"$out/midiseq.log" 2>&1 &
+pids+=($!)
+wait_for "jack_lsp | grep -q '^seq:'" 10
+"$app" -b jack --connect-jack-midi-input seq:out >"$out/standalone-jack.log" 2>&1 &
+app_pid=$!
+pids+=($app_pid)
+wait_for "jack_lsp | grep -qi '^fulcrum:'" 20
+jack_lsp >"$out/ports.txt"
+port="$(grep -m1 -i '^fulcrum:.*_1$' "$out/ports.txt")"
+echo "recording $port"
+jack_rec -f "$out/jack-recording.wav" -d 8 -b 16 "$port" >"$out/jack_rec.log" 2>&1
+alive "$app_pid" standalone-jack
+"$venv/bin/python" tests/standalone/check_recording.py "$out/jack-recording.wav" 57 2.0
+kill "$app_pid"
+wait "$app_pid" 2>/dev/null || true
+
+echo "== the editor under Xvfb, played from the computer keyboard"
+"$app" -b dummy >"$out/standalone-editor.log" 2>&1 &
+app_pid=$!
+pids+=($app_pid)
+wait_for "xdotool search --name Fulcrum" 30
+window="$(xdotool search --name Fulcrum | head -1)"
+xdotool windowmove "$window" 0 0 || true
+xdotool mousemove --window "$window" 600 300
+sleep 2
+# "H" is A of the letters' octave (C3): key 57.
+xdotool keydown --window "$window" h
+sleep 2.5
+import -window root "$out/editor.png"
+xdotool keyup --window "$window" h
+sleep 0.5
+alive "$app_pid" standalone-editor
+colours="$(identify -format '%k' "$out/editor.png")"
+spread="$(convert "$out/editor.png" -colorspace Gray -format '%[fx:standard_deviation]' info:)"
+echo "screenshot $out/editor.png: $colours colours, grey-level standard deviation $spread"
+if [ "$colours" -lt 64 ] || awk "BEGIN { exit !($spread < 0.05) }"; then
+  echo "FAIL: the screenshot looks blank" >&2
+  exit 1
+fi
+echo "standalone tests passed"
