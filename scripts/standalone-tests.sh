@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Tests the standalone app for real, headless:
-#   1. JACK: `jackd --no-realtime -d dummy`, the standalone on it, a MIDI note looped by
+#   1. JACK: `jackd --no-realtime --sync -d dummy`, the standalone on it, a MIDI note looped by
 #      `jack_midiseq`, the output recorded by `jack_rec` and checked for pitch and release
 #      (tests/standalone/check_recording.py);
 #   2. the editor under Xvfb, the on-screen keyboard played with computer keys (xdotool):
@@ -63,7 +63,10 @@ wait_for "xdpyinfo -display $display || xdotool getmouselocation" 10
 echo "== JACK: a looped note in, a recording out"
 export JACK_NO_AUDIO_RESERVATION=1
 export JACK_DEFAULT_SERVER="fulcrum-test-$$"
-jackd --no-realtime -d dummy -r 48000 -p 256 >"$out/jackd.log" 2>&1 &
+# Synchronous: the dummy driver waits for every client's cycle, so a late cycle on a
+# loaded machine delays the graph instead of dropping audio from the recording (in the
+# default asynchronous mode the recording lost dozens of periods to xruns).
+jackd --no-realtime --sync -d dummy -r 48000 -p 256 >"$out/jackd.log" 2>&1 &
 pids+=($!)
 wait_for "jack_lsp" 10
 # Key 57 (A3, 220 Hz) held for 2 s of a 4 s loop.

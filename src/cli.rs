@@ -10,7 +10,7 @@ use fulcrum_core::voice::Patch;
 use fulcrum_core::vowel::{self, Vowel};
 use fulcrum_core::{GlottisParams, Model};
 
-use crate::{demo, figures, render};
+use crate::{bench_plot, demo, figures, render};
 
 /// Fulcrum: a vocal synthesizer whose sound comes from a seesaw one-mass model of the
 /// vocal folds.
@@ -40,6 +40,16 @@ enum Command {
     Demo {
         /// Output directory (created if missing).
         #[arg(long, value_name = "DIR", default_value = "out")]
+        out: PathBuf,
+    },
+    /// Plot the cost per voice against the number of voices from the CSV of the `blocks`
+    /// benchmark (`FULCRUM_BENCH_CSV=FILE cargo bench -p fulcrum-core --bench blocks`).
+    PlotBench {
+        /// The benchmark's CSV.
+        #[arg(long, value_name = "FILE.csv")]
+        csv: PathBuf,
+        /// The PNG to write.
+        #[arg(long, value_name = "FILE.png")]
         out: PathBuf,
     },
 }
@@ -248,6 +258,7 @@ pub fn run(cli: Cli) -> Result<(), String> {
             Ok(())
         }
         Command::Demo { out } => demo::run(&out),
+        Command::PlotBench { csv, out } => bench_plot::run(&csv, &out),
     }
 }
 

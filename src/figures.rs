@@ -2,7 +2,7 @@
 //! cases of [`fulcrum_core::paper`] at the paper's sample rate; and the vowels: the spectra
 //! of the ten vowels sung through both tracts with their formants, and a table of them.
 
-mod plot;
+pub(crate) mod plot;
 mod vowels;
 
 use std::fmt;

@@ -4,6 +4,7 @@
 //! appear whole or not at all.
 
 mod atomic;
+mod bench_plot;
 mod cli;
 mod demo;
 mod figures;

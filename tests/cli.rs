@@ -327,3 +327,31 @@ fn a_corrupt_preset_file_gives_the_defaults_with_a_warning() {
     let missing = dir.join("missing.fulcrum");
     assert_rejected(&["render", "--preset", s(&missing), "--wav", "WAV"], "missing.fulcrum");
 }
+
+#[test]
+fn plot_bench_draws_the_benchmarks_csv_and_rejects_a_bad_one() {
+    let dir = scratch("plot-bench");
+    let csv = dir.join("voices.csv");
+    std::fs::write(
+        &csv,
+        "voices,ns_per_voice_sample,ns_per_sample\n1,700.0,700.0\n8,690.0,5520.0\n64,680.0,43520.0\n",
+    )
+    .unwrap();
+    let png = dir.join("voices.png");
+    let out = fulcrum(&["plot-bench", "--csv", s(&csv), "--out", s(&png)]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let bytes = std::fs::read(&png).unwrap();
+    assert!(bytes.starts_with(b"\x89PNG\r\n\x1a\n"), "not a PNG");
+    assert_eq!(entries(&dir), ["voices.csv", "voices.png"]);
+
+    let bad = dir.join("bad.csv");
+    std::fs::write(&bad, "voices,ns_per_voice_sample,ns_per_sample\n8,fast,1\n").unwrap();
+    let out_png = dir.join("bad.png");
+    let out = fulcrum(&["plot-bench", "--csv", s(&bad), "--out", s(&out_png)]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    assert!(stderr.contains("line 2"), "{stderr}");
+    assert!(!out_png.exists());
+    assert_rejected(&["plot-bench", "--csv", "/no/such.csv", "--out", "WAV"], "/no/such.csv");
+}

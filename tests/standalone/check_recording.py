@@ -4,8 +4,14 @@ Usage: check_recording.py FILE.wav KEY NOTE_S
 
 The recording holds one or more loops of: key KEY down for NOTE_S seconds, then up.
 Checks, on the first note that lies wholly inside the recording:
-  - pitch within 5 cents of the key's equal-tempered frequency (A4 = 440 Hz), measured
-    by autocorrelation over the held part, after the attack, across the vibrato;
+  - pitch within 5 cents of the key's equal-tempered frequency (A4 = 440 Hz): the median,
+    over the held part after the attack, of the pitch of each cycle of the fundamental
+    (isolated by a band-pass around the expected frequency, timed by its upward zero
+    crossings). The app plays with its default vibrato (±30 cents), and the median of a
+    sinusoid's values is its centre, while an autocorrelation over a vibrato is pulled
+    sharp (+4.5 cents on an offline render of the default voice whose cycles, counted
+    over nine whole vibrato periods, come at +0.1 cents); the median also ignores the odd
+    cycle broken by an xrun of the JACK dummy driver on a loaded machine;
   - it sounds (RMS above 0.005 of full scale) while held;
   - it falls silent: 60 dB below the held level from 0.3 s after note-off on.
 Prints the figures; exits 1 with a one-line reason when a check fails.
@@ -42,16 +48,18 @@ def frame_rms(x, n):
     return np.sqrt(np.mean(x[: m * n].reshape(m, n) ** 2, axis=1))
 
 
-def pitch_hz(x, fs, lo_hz=50.0, hi_hz=1000.0):
+def cycle_pitches_hz(x, fs, expect_hz):
+    """The frequency of each cycle of the fundamental of `x`, near `expect_hz`."""
     x = x - np.mean(x)
-    n = len(x)
-    spec = np.fft.rfft(x, 2 * n)
-    ac = np.fft.irfft(spec * np.conj(spec))[:n]
-    lo, hi = int(fs / hi_hz), int(fs / lo_hz)
-    lag = lo + int(np.argmax(ac[lo:hi]))
-    a, b, c = ac[lag - 1], ac[lag], ac[lag + 1]
-    shift = 0.5 * (a - c) / (a - 2 * b + c)
-    return fs / (lag + shift)
+    spec = np.fft.rfft(x)
+    freq = np.fft.rfftfreq(len(x), 1.0 / fs)
+    spec[(freq < expect_hz / 1.5) | (freq > expect_hz * 1.5)] = 0.0
+    y = np.fft.irfft(spec, len(x))
+    i = np.where((y[:-1] < 0.0) & (y[1:] >= 0.0))[0]
+    crossings = i + (-y[i]) / (y[i + 1] - y[i])
+    # The band-pass wraps around the ends of the excerpt: drop the edge cycles.
+    periods_s = np.diff(crossings)[3:-3] / fs
+    return 1.0 / periods_s
 
 
 def main():
@@ -75,15 +83,19 @@ def main():
     if off + int(1.0 * fs) > len(x):
         fail("the recording ends before the note's release is over")
     held = x[start + int(0.25 * fs) : off - int(0.05 * fs)]
-    f = pitch_hz(held, fs)
     want = 440.0 * 2 ** ((key - 69) / 12)
+    cycles = cycle_pitches_hz(held, fs, want)
+    if len(cycles) < 10:
+        fail(f"only {len(cycles)} cycles of the fundamental found in the held note")
+    f = float(np.median(cycles))
     cents = 1200 * np.log2(f / want)
     rms = float(np.sqrt(np.mean(held**2)))
     tail = x[off + int(0.3 * fs) : off + int(1.0 * fs)]
     tail_rms = float(np.sqrt(np.mean(tail**2)))
     print(
         f"recording {len(x) / fs:.2f} s at {fs} Hz; note onset at {start / fs:.3f} s; "
-        f"pitch {f:.3f} Hz for {want:.3f} Hz ({cents:+.2f} cents); held RMS {rms:.4f}; "
+        f"pitch {f:.3f} Hz for {want:.3f} Hz ({cents:+.2f} cents, median of {len(cycles)} cycles); "
+        f"held RMS {rms:.4f}; "
         f"RMS 0.3-1.0 s after note-off {tail_rms:.2e} ({20 * np.log10(max(tail_rms, 1e-12) / rms):.1f} dB)"
     )
     if rms < 0.005:
