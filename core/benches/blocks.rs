@@ -14,7 +14,8 @@
 //! 4. **The peer in the same run**: one Fulcrum voice and the `pink-trombone` crate
 //!    rendering the same second of audio, best of several runs.
 //!
-//! `cargo bench -p fulcrum-core --bench blocks`. With `--quick` (or when run by
+//! `cargo bench -p fulcrum-core --bench blocks [-- NAME]` (NAME: `worst_block`, `denormals`,
+//! `automation`, `voice_sweep` or `peer`, to run one part). With `--quick` (or when run by
 //! `cargo test --benches`, which passes no `--bench`) every run is short: a smoke test.
 
 mod common;
@@ -28,19 +29,33 @@ fn main() {
     let args: Vec<String> = std::env::args().collect();
     let quick = args.iter().any(|a| a == "--quick") || !args.iter().any(|a| a == "--bench");
     let scale = if quick { 0.05 } else { 1.0 };
+    // `cargo bench --bench blocks -- NAME` runs only the part of that name.
+    let only = args.iter().skip(1).find(|a| !a.starts_with("--")).map(String::as_str);
+    let runs = |name: &str| only.is_none_or(|o| o == name);
     println!("fulcrum-core realtime benchmarks ({})", if quick { "quick" } else { "full" });
-    worst_block(scale);
-    denormals();
-    let rows = voice_sweep(scale);
-    if let Some(path) = std::env::var_os("FULCRUM_BENCH_CSV") {
-        let mut csv = String::from("voices,ns_per_voice_sample,ns_per_sample\n");
-        for (n, per_voice) in &rows {
-            csv.push_str(&format!("{n},{per_voice:.2},{:.2}\n", per_voice * *n as f64));
-        }
-        std::fs::write(&path, csv).expect("write the CSV");
-        println!("wrote {}", path.to_string_lossy());
+    if runs("worst_block") {
+        worst_block(scale);
     }
-    peer(scale);
+    if runs("denormals") {
+        denormals();
+    }
+    if runs("automation") {
+        automation(scale);
+    }
+    if runs("voice_sweep") {
+        let rows = voice_sweep(scale);
+        if let Some(path) = std::env::var_os("FULCRUM_BENCH_CSV") {
+            let mut csv = String::from("voices,ns_per_voice_sample,ns_per_sample\n");
+            for (n, per_voice) in &rows {
+                csv.push_str(&format!("{n},{per_voice:.2},{:.2}\n", per_voice * *n as f64));
+            }
+            std::fs::write(&path, csv).expect("write the CSV");
+            println!("wrote {}", path.to_string_lossy());
+        }
+    }
+    if runs("peer") {
+        peer(scale);
+    }
 }
 
 /// The chord scene: 8 voices, a new chord of 4 notes every 0.25 s with the last one
@@ -156,6 +171,50 @@ fn denormals() {
         sustain * 1e9,
         worst_tail * 1e9,
         worst_tail / sustain
+    );
+}
+
+/// What automating the vowel morph and the tract length costs: one voice sounding among
+/// the 64 an engine builds, with both moved on every 64-sample block (so both glide on
+/// every sample), against the same voice with nothing moving. Each is the fastest of 5
+/// runs of 1024-sample windows.
+fn automation(scale: f64) {
+    const BLOCK: usize = 64;
+    let windows = ((30.0 * scale) as usize).max(2);
+    let mut buf = [0.0f32; BLOCK];
+    let mut run = |moving: bool| {
+        let mut e = Engine::new(patch(64), FS_HZ).unwrap();
+        e.handle(Event::NoteOn { key: 48, velocity: 0.8 });
+        for _ in 0..(0.2 * FS_HZ) as usize / BLOCK {
+            e.process(&mut buf);
+        }
+        let mut best = f64::INFINITY;
+        for w in 0..windows {
+            let mut p = *e.patch();
+            let t = Instant::now();
+            for b in 0..16 {
+                if moving {
+                    // A sweep back and forth: the morph over its range, the length 15–19 cm.
+                    let phase = ((16 * w + b) as f64 / 128.0 * core::f64::consts::PI).sin();
+                    p.morph = 0.5 + 0.5 * phase;
+                    p.tract_length_cm = 17.0 + 2.0 * phase;
+                    e.set_patch(&p);
+                }
+                e.process(&mut buf);
+            }
+            best = best.min(t.elapsed().as_secs_f64() / (16 * BLOCK) as f64);
+            black_box(&buf);
+        }
+        best
+    };
+    let still = (0..5).map(|_| run(false)).fold(f64::INFINITY, f64::min);
+    let moving = (0..5).map(|_| run(true)).fold(f64::INFINITY, f64::min);
+    println!(
+        "automation: 1 voice of 64, morph and length still {:.1} ns/sample; both moving on \
+         every block {:.1} ns/sample = {:.2} x",
+        still * 1e9,
+        moving * 1e9,
+        moving / still
     );
 }
 

@@ -88,6 +88,13 @@ impl Resonator {
     }
 }
 
+/// ln F1–F3 and ln B1–B3 of `t` (each at least 1 Hz), the coordinates of the morph.
+fn log_formants(t: &FormantTarget) -> [f64; 6] {
+    let f = t.frequencies_hz;
+    let b = t.bandwidths_hz;
+    [f[0], f[1], f[2], b[0], b[1], b[2]].map(|v| v.max(1.0).ln())
+}
+
 /// A cascade formant filter fed by the glottal flow.
 ///
 /// [`tick`](Self::tick) takes U in m³/s and returns the radiated pressure, Pa; it and the
@@ -101,6 +108,10 @@ pub struct FormantFilter {
     bw: [f64; RESONATORS],
     target_freq: [f64; RESONATORS],
     target_bw: [f64; RESONATORS],
+    /// The two ends of the last morph, and the logarithms of their F1–F3 and B1–B3: a
+    /// voice sets the morph on every sample while it moves, between the same two vowels.
+    morph_ends: [FormantTarget; 2],
+    log_ends: [[f64; 6]; 2],
     gliding: bool,
     resonators: [Resonator; RESONATORS],
     radiate: Differentiator,
@@ -132,6 +143,8 @@ impl FormantFilter {
             bw: [0.0; RESONATORS],
             target_freq: [0.0; RESONATORS],
             target_bw: [0.0; RESONATORS],
+            morph_ends: [*target; 2],
+            log_ends: [log_formants(target); 2],
             gliding: false,
             resonators: [Resonator::default(); RESONATORS],
             radiate: Differentiator::new(params.radiation, fs_hz),
@@ -187,12 +200,17 @@ impl FormantFilter {
     /// ratios per step, as pitch is heard).
     pub fn set_morph(&mut self, a: &FormantTarget, b: &FormantTarget, x: f64) {
         let x = if x.is_finite() { x.clamp(0.0, 1.0) } else { 0.0 };
-        let mix = |p: f64, q: f64| p.max(1.0).powf(1.0 - x) * q.max(1.0).powf(x);
+        if [*a, *b] != self.morph_ends {
+            self.morph_ends = [*a, *b];
+            self.log_ends = [log_formants(a), log_formants(b)];
+        }
+        let [la, lb] = &self.log_ends;
+        let mix = |i: usize| ((1.0 - x) * la[i] + x * lb[i]).exp();
         let [f4, f5] = self.params.higher_formants_hz;
         let hm = |f| hawks_miller_bandwidth_hz(f, HAWKS_MILLER_REFERENCE_F0_HZ);
         for i in 0..3 {
-            self.target_freq[i] = mix(a.frequencies_hz[i], b.frequencies_hz[i]);
-            self.target_bw[i] = mix(a.bandwidths_hz[i], b.bandwidths_hz[i]);
+            self.target_freq[i] = mix(i);
+            self.target_bw[i] = mix(3 + i);
         }
         self.target_freq[3] = f4;
         self.target_freq[4] = f5;

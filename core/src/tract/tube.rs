@@ -127,6 +127,11 @@ pub struct Tube {
     bwd_next: Vec<f64>,
     area: Vec<f64>,
     target: Vec<f64>,
+    /// The areas of `shape_a` and of `shape_b` over each section of the current layout
+    /// (the exponential of the mean log area, see [`mean_section_log_area`]): computed
+    /// when a shape or the layout changes, so that a moving morph only mixes them.
+    sections_a: Vec<f64>,
+    sections_b: Vec<f64>,
     /// Reflection `k[j]` and transmission `t[j]` of the junction between sections
     /// `j − 1` and `j` (index 0 unused).
     k: Vec<f64>,
@@ -176,6 +181,8 @@ impl Tube {
             bwd_next: zeros(),
             area: zeros(),
             target: zeros(),
+            sections_a: zeros(),
+            sections_b: zeros(),
             k: zeros(),
             t: zeros(),
             lip_area: 0.0,
@@ -285,10 +292,15 @@ impl Tube {
     ) -> Result<(), TractError> {
         check_shape(a)?;
         check_shape(b)?;
-        self.shape_a.clear();
-        self.shape_a.extend_from_slice(&a.areas_m2);
-        self.shape_b.clear();
-        self.shape_b.extend_from_slice(&b.areas_m2);
+        // A voice sets the morph on every sample while it moves, with the same two shapes:
+        // only a new shape costs the logarithms of `lay_sections`.
+        if a.areas_m2 != self.shape_a || b.areas_m2 != self.shape_b {
+            self.shape_a.clear();
+            self.shape_a.extend_from_slice(&a.areas_m2);
+            self.shape_b.clear();
+            self.shape_b.extend_from_slice(&b.areas_m2);
+            self.lay_sections();
+        }
         self.set_morph_position(x);
         Ok(())
     }
@@ -297,7 +309,7 @@ impl Tube {
     /// 0 = the first, 1 = the second.
     pub fn set_morph_position(&mut self, x: f64) {
         self.morph = if x.is_finite() { x.clamp(0.0, 1.0) } else { 0.0 };
-        self.compute_target();
+        self.mix_target();
         self.gliding = true;
     }
 
@@ -388,20 +400,35 @@ impl Tube {
         let n = (exact.floor() as usize).clamp(2, cap);
         self.n = n;
         self.frac = (exact - n as f64).clamp(0.0, 1.0);
-        self.compute_target();
+        self.lay_sections();
+        self.mix_target();
         self.gliding = true;
     }
 
-    fn compute_target(&mut self) {
+    /// The areas of both shapes over each section of the layout.
+    fn lay_sections(&mut self) {
         let exact = self.n as f64 + self.frac;
-        let x = self.morph;
+        let same = self.shape_a == self.shape_b;
         for i in 0..self.n {
             // Section 0 is `1 + frac` sections long (see `step`).
             let from = if i == 0 { 0.0 } else { (i as f64 + self.frac) / exact };
             let to = (i as f64 + 1.0 + self.frac) / exact;
-            let va = mean_section_log_area(&self.shape_a, from, to).exp();
-            let vb = mean_section_log_area(&self.shape_b, from, to).exp();
-            self.target[i] = (1.0 - x) * va + x * vb;
+            self.sections_a[i] = mean_section_log_area(&self.shape_a, from, to).exp();
+            self.sections_b[i] = if same {
+                self.sections_a[i]
+            } else {
+                mean_section_log_area(&self.shape_b, from, to).exp()
+            };
+        }
+    }
+
+    /// The target shape: the two shapes' sections mixed at the morph position.
+    fn mix_target(&mut self) {
+        let x = self.morph;
+        let n = self.n;
+        let sections = self.sections_a[..n].iter().zip(&self.sections_b[..n]);
+        for (t, (&va, &vb)) in self.target[..n].iter_mut().zip(sections) {
+            *t = (1.0 - x) * va + x * vb;
         }
         let la = self.shape_a.last().copied().unwrap_or(1e-4);
         let lb = self.shape_b.last().copied().unwrap_or(1e-4);
@@ -444,11 +471,14 @@ impl Tube {
 
     fn update_coefficients(&mut self) {
         let n = self.n;
-        for j in 1..n {
-            let (a, b) = (self.area[j - 1], self.area[j]);
+        // Junction j joins sections j − 1 and j; zipped slices, so that the loop runs in
+        // SIMD lanes while a shape glides (it runs on every internal step then).
+        let pairs = self.area[..n - 1].iter().zip(&self.area[1..n]);
+        let coefficients = self.k[1..n].iter_mut().zip(&mut self.t[1..n]);
+        for ((k, t), (&a, &b)) in coefficients.zip(pairs) {
             let s = a + b;
-            self.k[j] = (a - b) / s;
-            self.t[j] = 2.0 * (a * b).sqrt() / s;
+            *k = (a - b) / s;
+            *t = 2.0 * (a * b).sqrt() / s;
         }
         let rho_c =
             self.params.radiation.air_density_kg_per_m3 * self.params.speed_of_sound_m_per_s;

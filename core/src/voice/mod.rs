@@ -193,6 +193,13 @@ pub struct Voice {
     tract_fade: f64,
     /// The tube length asked for, cm; the sounding tube crossfades to it.
     length_target_cm: f64,
+    /// The tubes are not at `length_target_cm` yet: it was set while the voice slept or
+    /// sounded another tract, and they are laid at it when the voice wakes or switches to
+    /// a tube. Laying a tube costs a logarithm per section, and a length automated on
+    /// every sample would otherwise cost that for every voice built, sounding or not.
+    length_pending: bool,
+    /// The vowels and morph position set while the voice slept, applied when it wakes.
+    pending_morph: Option<(Vowel, Vowel, f64)>,
     envelope: Envelope,
     noise: Noise,
     perturbation: Perturbation,
@@ -248,6 +255,8 @@ impl Voice {
             previous_tract: slot_of(patch.tract, 0),
             tube_index: 0,
             length_target_cm: patch.tract_length_cm,
+            length_pending: false,
+            pending_morph: None,
             tract_fade: 0.0,
             envelope: Envelope::new(patch.attack_s, patch.release_s, fs_hz),
             noise: Noise::new(seed),
@@ -339,6 +348,7 @@ impl Voice {
             self.pitch.set(hz);
         }
         self.pitch_target_hz = hz;
+        self.catch_up_tracts();
         let sensitivity = patch.velocity_sensitivity.clamp(0.0, 1.0);
         let v = velocity.clamp(0.0, 1.0);
         self.note_ps_pa = patch.glottis.ps_pa * (1.0 - sensitivity * (1.0 - v));
@@ -382,20 +392,45 @@ impl Voice {
         self.pitch = OnePole::new(self.pitch.value(), patch.glide_s, self.fs_hz);
     }
 
-    /// Sets the vowel morph on both tracts (they glide to it).
+    /// Sets the vowel morph on both tracts (they glide to it). A sleeping voice keeps it
+    /// for its next note.
     pub fn set_morph(&mut self, a: Vowel, b: Vowel, x: f64) {
-        self.tracts.set_morph(a, b, x);
+        if self.is_asleep() {
+            self.pending_morph = Some((a, b, x));
+        } else {
+            // Newer than any kept while asleep (a sleeping voice wakes, for a moment, to
+            // crossfade to another kind of tract).
+            self.pending_morph = None;
+            self.tracts.set_morph(a, b, x);
+        }
     }
 
     /// Sets the tube length, cm. A sounding tube is not re-laid while it sounds (its
     /// sections would jump when their whole number changes, a click): the voice
     /// crossfades from it to its second tube, laid at the new length, and a length that
-    /// keeps moving is followed one crossfade after another.
+    /// keeps moving is followed one crossfade after another. A sleeping voice, or one
+    /// sounding another tract, lays its tubes at the length when it next needs them.
     pub fn set_tract_length_cm(&mut self, cm: f64) {
         self.length_target_cm = cm;
         if self.is_asleep() || !matches!(self.tract, Slot::Tube(_)) {
-            self.tracts.set_tube_length_cm(0, cm);
-            self.tracts.set_tube_length_cm(1, cm);
+            self.length_pending = true;
+        }
+    }
+
+    /// Applies the tract moves kept while the voice slept or sounded another tract.
+    fn catch_up_tracts(&mut self) {
+        if let Some((a, b, x)) = self.pending_morph.take() {
+            self.tracts.set_morph(a, b, x);
+        }
+        self.catch_up_length();
+    }
+
+    /// Lays both tubes at the length asked for, if it moved while they were not in use.
+    fn catch_up_length(&mut self) {
+        if self.length_pending {
+            self.length_pending = false;
+            self.tracts.set_tube_length_cm(0, self.length_target_cm);
+            self.tracts.set_tube_length_cm(1, self.length_target_cm);
         }
     }
 
@@ -403,7 +438,11 @@ impl Voice {
     /// tube has another length and no crossfade is under way.
     fn follow_length(&mut self) {
         if let Slot::Tube(i) = self.tract {
-            if self.tract_fade == 0.0 && self.tracts.tube_length_cm[i] != self.length_target_cm {
+            // A pending length belongs to a sleeping voice: it is laid when the voice wakes.
+            if self.tract_fade == 0.0
+                && !self.length_pending
+                && self.tracts.tube_length_cm[i] != self.length_target_cm
+            {
                 let j = 1 - i;
                 self.tracts.set_tube_length_cm(j, self.length_target_cm);
                 self.tube_index = j;
@@ -511,6 +550,9 @@ impl Voice {
     /// held when it was last left, so it starts again from silence, unless it is the one
     /// still fading out (then it carries on from where it is).
     fn switch_tract(&mut self, slot: Slot) {
+        if matches!(slot, Slot::Tube(_)) {
+            self.catch_up_length();
+        }
         if slot != self.previous_tract || self.tract_fade == 0.0 {
             self.tracts.get(slot).reset();
         }
