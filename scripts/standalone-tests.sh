@@ -76,7 +76,7 @@ wait_for "jack_lsp | grep -q '^seq:'" 10
 "$app" -b jack --connect-jack-midi-input seq:out >"$out/standalone-jack.log" 2>&1 &
 app_pid=$!
 pids+=($app_pid)
-wait_for "jack_lsp | grep -qi '^fulcrum:'" 20
+wait_for "jack_lsp | grep -qi '^fulcrum:'" 120
 jack_lsp >"$out/ports.txt"
 port="$(grep -m1 -i '^fulcrum:.*_1$' "$out/ports.txt")"
 echo "recording $port"
@@ -90,7 +90,8 @@ echo "== the editor under Xvfb, played from the computer keyboard"
 "$app" -b dummy >"$out/standalone-editor.log" 2>&1 &
 app_pid=$!
 pids+=($app_pid)
-wait_for "xdotool search --name Fulcrum" 30
+# The first start of a fresh debug build on a loaded 2-core machine once took over 30 s.
+wait_for "xdotool search --name Fulcrum" 120
 window="$(xdotool search --name Fulcrum | head -1)"
 xdotool windowmove "$window" 0 0 || true
 xdotool mousemove --window "$window" 600 300
