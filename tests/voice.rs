@@ -718,3 +718,39 @@ fn the_output_lags_the_note_on_by_the_reported_delay_of_a_few_samples() {
         }
     }
 }
+
+/// A vowel and a tract length moved while no note sounds (the voices asleep, which lay
+/// their tubes only when they wake) are what the next note sings: its output is that of a
+/// note on an engine built with the new patch, and far from that of the old one.
+#[test]
+fn a_vowel_and_length_moved_while_silent_are_what_the_next_note_sings() {
+    let fs = 48_000.0;
+    let old = Patch::plain();
+    let new = Patch { vowel_b: Vowel::Iy, morph: 1.0, tract_length_cm: 14.0, ..old };
+    let mut moved = engine(old, fs);
+    let mut block = [0.0f32; 256];
+    for _ in 0..40 {
+        moved.set_patch(&new);
+        moved.process(&mut block);
+    }
+    let sing = |e: &mut Engine| {
+        note_on(e, 57);
+        render(e, 0.6)[(0.4 * fs) as usize..].to_vec()
+    };
+    let got = sing(&mut moved);
+    let want = sing(&mut engine(new, fs));
+    let before = sing(&mut engine(old, fs));
+    // The tracts follow a smoothed morph and length to within 1e−6 of their targets.
+    let off = |x: &[f64]| {
+        let d: Vec<f64> = x.iter().zip(&want).map(|(a, b)| a - b).collect();
+        rms(&d) / rms(&want)
+    };
+    println!(
+        "note after a silent vowel and length move: RMS difference {:.2e} of the new \
+         patch's note; the old patch's {:.2e}",
+        off(&got),
+        off(&before)
+    );
+    assert!(off(&got) < 1e-4, "the woken voice sings another vowel");
+    assert!(off(&before) > 0.3, "the two patches sound alike: the test sees nothing");
+}

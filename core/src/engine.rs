@@ -360,10 +360,18 @@ impl Engine {
         let morph = s.morph.next(p.morph);
         let length = s.tract_length_cm.next(p.tract_length_cm);
         let gain = s.gain.next(db_to_gain(p.gain_db));
+        // A move is passed on once the value has gone 1e−6 from the one last passed on, so
+        // the tracts follow the glide to within 1e−6 of its end; comparing with the
+        // previous sample instead would stop them a few 1e−4 short, where the glide's
+        // per-sample step falls below 1e−6.
         let morph_moved = (morph - self.last_morph).abs() > 1e-6;
         let length_moved = (length - self.last_length_cm).abs() > 1e-6;
-        self.last_morph = morph;
-        self.last_length_cm = length;
+        if morph_moved {
+            self.last_morph = morph;
+        }
+        if length_moved {
+            self.last_length_cm = length;
+        }
         SampleControls {
             voice,
             morph: morph_moved.then_some(morph),
