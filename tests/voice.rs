@@ -754,3 +754,43 @@ fn a_vowel_and_length_moved_while_silent_are_what_the_next_note_sings() {
     assert!(off(&got) < 1e-4, "the woken voice sings another vowel");
     assert!(off(&before) > 0.3, "the two patches sound alike: the test sees nothing");
 }
+
+/// `Engine::process` interleaves the source steps of several voices; each voice's sample
+/// must still be the one `Engine::tick` computes alone, bit for bit: a chord of eleven
+/// voices (three groups of interleaved voices, the last one short), released at different
+/// times so that voices ringing out and sounding share a group, through a change of model
+/// and of tract mid-chord.
+#[test]
+fn interleaved_voices_are_bit_for_bit_the_voices_ticked_one_by_one() {
+    let fs = 48_000.0;
+    let patch = Patch { voices: 11, ..Patch::default() };
+    let mut by_tick = engine(patch, fs);
+    let mut by_block = engine(patch, fs);
+    let keys: Vec<u8> = (0..11).map(|i| 40 + 3 * i).collect();
+    for &key in &keys {
+        by_tick.handle(Event::NoteOn { key, velocity: 0.8 });
+        by_block.handle(Event::NoteOn { key, velocity: 0.8 });
+    }
+    let changed = Patch { model: Model::SurfaceWave, tract: TractKind::Formant, ..patch };
+    let mut worst = 0.0f64;
+    let mut loudest = 0.0f64;
+    let mut block = vec![0.0f32; 100];
+    for b in 0..96 {
+        if let Some(&key) = keys.get(b / 8).filter(|_| b % 8 == 7) {
+            by_tick.handle(Event::NoteOff { key });
+            by_block.handle(Event::NoteOff { key });
+        }
+        if b == 40 {
+            by_tick.set_patch(&changed);
+            by_block.set_patch(&changed);
+        }
+        by_block.process(&mut block);
+        for &y in &block {
+            let x = by_tick.tick() as f32;
+            worst = worst.max(f64::from((x - y).abs()));
+            loudest = loudest.max(f64::from(x.abs()));
+        }
+    }
+    assert!(loudest > 1e-2, "the chord sounds ({loudest})");
+    assert_eq!(worst, 0.0, "tick and process differ by up to {worst}");
+}

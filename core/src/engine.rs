@@ -11,8 +11,8 @@ use crate::glottis::{GlottisParams, ParamId};
 use crate::monitor::{Observer, ScopeFrame};
 use crate::tract::TRACT_LENGTH_RANGE_CM;
 use crate::voice::{
-    MAX_VOICES, OUTPUT_FULL_SCALE_PA, OUTPUT_LIMIT, Patch, Stage, Voice, VoiceControls, VoiceError,
-    VoiceMode,
+    Begun, MAX_VOICES, OUTPUT_FULL_SCALE_PA, OUTPUT_LIMIT, Patch, Stage, Voice, VoiceControls,
+    VoiceError, VoiceMode,
 };
 
 /// Time constant of the smoothing of every continuous control, s: long enough that a
@@ -419,6 +419,8 @@ impl Engine {
             let p = &self.patch;
             let focus = if O::ACTIVE { self.focus() } else { None };
             let mut out_pa = [0.0; CHUNK];
+            let mut awake: [Option<(usize, &mut Voice)>; MAX_VOICES] = [const { None }; _];
+            let mut n_awake = 0;
             for (i, v) in self.voices.iter_mut().enumerate() {
                 if v.is_asleep() {
                     // A sleeping voice stays asleep until an event, and events come
@@ -428,14 +430,16 @@ impl Engine {
                     }
                     continue;
                 }
-                let record = focus == Some(i);
-                let key = v.key().unwrap_or(0);
+                awake[n_awake] = Some((i, v));
+                n_awake += 1;
+            }
+            for lanes in awake[..n_awake].chunks_mut(LANES) {
                 for ((c, o), f) in controls.iter().zip(&mut out_pa).zip(&mut frames) {
-                    c.apply_tract_moves(v, p);
-                    *o += v.tick(p, &c.voice);
-                    if record {
-                        *f = ScopeFrame::of(&v.glottal_state(), key);
-                    }
+                    tick_lanes(lanes, p, c, o, |i, v| {
+                        if focus == Some(i) {
+                            *f = ScopeFrame::of(&v.glottal_state(), v.key().unwrap_or(0));
+                        }
+                    });
                 }
             }
             for ((o, c), y) in chunk.iter_mut().zip(controls).zip(out_pa) {
@@ -468,6 +472,53 @@ fn output_sample(gain: f64, out_pa: f64) -> f64 {
 
 /// Samples per chunk of [`Engine::process`].
 const CHUNK: usize = 64;
+
+/// Voices whose source steps [`Engine::process`] interleaves.
+const LANES: usize = 4;
+
+/// One sample of up to [`LANES`] voices, each `(index, voice)`, added to `out_pa` in the
+/// order given; `seen` is shown each voice after its sample.
+///
+/// Each voice's sample is what [`Voice::tick`] computes, in the same order, so the output
+/// is the same bit for bit; only the voices' oversampled source steps are interleaved, step
+/// by step, so that the processor works on several independent chains of arithmetic at
+/// once instead of waiting on one voice's divisions.
+#[inline]
+fn tick_lanes(
+    lanes: &mut [Option<(usize, &mut Voice)>],
+    p: &Patch,
+    c: &SampleControls,
+    out_pa: &mut f64,
+    mut seen: impl FnMut(usize, &Voice),
+) {
+    let mut begun = [Begun::Done(0.0); LANES];
+    for (lane, b) in lanes.iter_mut().zip(&mut begun) {
+        if let Some((_, v)) = lane {
+            c.apply_tract_moves(v, p);
+            *b = v.begin_tick(p, &c.voice);
+        }
+    }
+    for _ in 0..p.quality.oversampling.max(1) {
+        for (lane, b) in lanes.iter_mut().zip(&mut begun) {
+            if let Some((_, v)) = lane {
+                v.substep(b);
+            }
+        }
+    }
+    for (lane, b) in lanes.iter_mut().zip(&mut begun) {
+        if let Some((i, v)) = lane {
+            // A source whose patch asked for more steps than the engine's quality (not
+            // the case: both come from one patch) would still finish its own.
+            while let Begun::Source(s) = b
+                && !s.done()
+            {
+                v.substep(b);
+            }
+            *out_pa += v.end_tick(b);
+            seen(*i, v);
+        }
+    }
+}
 
 /// What every voice reads on one sample.
 #[derive(Clone, Copy, Debug)]

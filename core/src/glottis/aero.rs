@@ -97,7 +97,7 @@ impl Aero {
     }
 
     /// Eq. (12): the driving force F_M = S_M·(Ps/kt)·(1 − A2/A1) if A1 > A2, else 0, N.
-    #[inline(always)]
+    #[cfg(test)]
     pub(crate) fn force_n(&self, a1_m2: f64, a2_m2: f64) -> f64 {
         if a1_m2 > a2_m2 { self.force_n * (1.0 - a2_m2 / a1_m2) } else { 0.0 }
     }

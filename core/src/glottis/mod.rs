@@ -8,6 +8,7 @@
 //! only through the integrator's O(h⁴) error.
 
 mod aero;
+mod lines;
 mod params;
 
 pub use params::{
@@ -17,6 +18,7 @@ pub use params::{
 use aero::Aero;
 pub use aero::Contact;
 use core::fmt;
+use lines::Lines;
 
 /// Initial entry displacement X1 that makes the paper's cases oscillate, m.
 ///
@@ -135,6 +137,7 @@ pub struct Glottis {
     params: GlottisParams,
     contact: Contact,
     aero: Aero,
+    lines: Lines,
     drive_per_s: f64,
     dt_s: f64,
     x1_start_m: f64,
@@ -153,11 +156,13 @@ impl Glottis {
         params.validate()?;
         check_sample_rate(fs_hz)?;
         check_start(x1_start_m)?;
+        let aero = Aero::new(&params, Contact::Paper);
         Ok(Self {
             model,
             params,
             contact: Contact::Paper,
-            aero: Aero::new(&params, Contact::Paper),
+            aero,
+            lines: Lines::new(&params, model, &aero),
             drive_per_s: 0.0,
             dt_s: 1.0 / fs_hz,
             x1_start_m,
@@ -174,6 +179,7 @@ impl Glottis {
     /// Switches the exit law; the mass keeps its position and velocity.
     pub fn set_model(&mut self, model: Model) {
         self.model = model;
+        self.lines = Lines::new(&self.params, model, &self.aero);
     }
 
     /// The contact law in use ([`Contact::Paper`] unless set).
@@ -184,7 +190,13 @@ impl Glottis {
     /// Chooses the contact law of eq. (5)'s second branch.
     pub fn set_contact(&mut self, contact: Contact) {
         self.contact = contact;
-        self.aero = Aero::new(&self.params, contact);
+        self.set_aero();
+    }
+
+    /// Recomputes the per-parameter-set constants after a change of parameters or contact.
+    fn set_aero(&mut self) {
+        self.aero = Aero::new(&self.params, self.contact);
+        self.lines = Lines::new(&self.params, self.model, &self.aero);
     }
 
     /// Adds a velocity-proportional force `M·γ·Ẋ1` to eq. (1): negative damping that
@@ -213,8 +225,9 @@ impl Glottis {
         self.params.set(id, value)?;
         if id == ParamId::Ps {
             self.aero.set_pressure(&self.params);
+            self.lines.set_pressure(value);
         } else {
-            self.aero = Aero::new(&self.params, self.contact);
+            self.set_aero();
         }
         Ok(())
     }
@@ -231,7 +244,7 @@ impl Glottis {
         }
         params.validate()?;
         self.params = params;
-        self.aero = Aero::new(&params, self.contact);
+        self.set_aero();
         Ok(())
     }
 
@@ -275,20 +288,6 @@ impl Glottis {
         }
     }
 
-    /// Ẍ1 from eq. (1): `(F_M − B·Ẋ1 − K·X1)/M`, with F_M from eqs. (5) and (12).
-    #[inline(always)]
-    fn acceleration(&self, x1_m: f64, v_m_per_s: f64) -> f64 {
-        let x2_m = self.exit_m(x1_m, v_m_per_s);
-        let force_n =
-            self.aero.force_n(self.aero.entry_area_m2(x1_m), self.aero.exit_area_m2(x2_m));
-        // (F_M − B·Ẋ1 − K·X1)/M + γ·Ẋ1 with 1/M, B/M and K/M computed once per parameter
-        // set: no division but eq. (12)'s on the path of each RK4 stage.
-        let a = &self.aero;
-        force_n * a.inv_m_per_kg
-            - (a.b_per_m_per_s - self.drive_per_s) * v_m_per_s
-            - a.k_per_m_per_s2 * x1_m
-    }
-
     /// Advances one sample with classic RK4 and returns the new state.
     #[inline]
     pub fn tick(&mut self) -> GlottalSample {
@@ -298,23 +297,34 @@ impl Glottis {
     /// Advances the model's own time by `h_s` (one classic RK4 step) and returns the new
     /// state. A voice that plays notes steps by a scaled time to transpose the whole
     /// oscillation (see `voice::source`).
-    #[inline]
+    ///
+    /// The stages are the classic ones, with each stage's displacement written from the
+    /// step's start and the accelerations so far (`X1 + h/2·Ẋ1 + h²/4·Ẍ1,1` for the third
+    /// stage instead of `X1 + h/2·(Ẋ1 + h/2·Ẍ1,1)`): the same sums, regrouped so that a
+    /// stage waits on the previous acceleration through one multiply-add, not two.
+    #[inline(always)]
     pub fn advance(&mut self, h_s: f64) -> GlottalSample {
-        let h = h_s;
+        let (h, hh, h6) = (h_s, 0.5 * h_s, h_s * (1.0 / 6.0));
         let (x, v) = (self.x1_m, self.v_m_per_s);
-        let a1 = self.acceleration(x, v);
-        let (x2, v2) = (x + 0.5 * h * v, v + 0.5 * h * a1);
-        let a2 = self.acceleration(x2, v2);
-        let (x3, v3) = (x + 0.5 * h * v2, v + 0.5 * h * a2);
-        let a3 = self.acceleration(x3, v3);
-        let (x4, v4) = (x + h * v3, v + h * a3);
-        let a4 = self.acceleration(x4, v4);
-        self.x1_m = x + h / 6.0 * (v + 2.0 * v2 + 2.0 * v3 + v4);
-        self.v_m_per_s = v + h / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
+        let lines = &self.lines;
+        let beta = lines.damping_per_s(self.drive_per_s);
+        let a1 = lines.acceleration(x, v, beta);
+        let (x2, v2) = (x + hh * v, v + hh * a1);
+        let a2 = lines.acceleration(x2, v2, beta);
+        let (x3, v3) = (x2 + hh * hh * a1, v + hh * a2);
+        let a3 = lines.acceleration(x3, v3, beta);
+        let x_end = x + h * v;
+        let (x4, v4) = (x_end + h * hh * a2, v + h * a3);
+        let a4 = lines.acceleration(x4, v4, beta);
+        // x + h/6·(v + 2·v2 + 2·v3 + v4) and v + h/6·(a1 + 2·a2 + 2·a3 + a4).
+        self.x1_m = x_end + h * h6 * (a1 + a2 + a3);
+        let v_so_far = v + h6 * (a1 + 2.0 * (a2 + a3));
+        self.v_m_per_s = v_so_far + h6 * a4;
         self.observe()
     }
 
     /// The observable quantities of the current state, without stepping.
+    #[inline(always)]
     pub fn observe(&self) -> GlottalSample {
         let (x1, v) = (self.x1_m, self.v_m_per_s);
         let x2 = self.exit_m(x1, v);
@@ -322,7 +332,10 @@ impl Glottis {
         let a2 = self.aero.exit_area_m2(x2);
         let dx2dt = match self.model {
             Model::Seesaw => -self.params.r * v,
-            Model::SurfaceWave => v - self.params.tau_s * self.acceleration(x1, v),
+            Model::SurfaceWave => {
+                let beta = self.lines.damping_per_s(self.drive_per_s);
+                v - self.params.tau_s * self.lines.acceleration(x1, v, beta)
+            }
         };
         let da2dt = self.aero.exit_area_slope_m(x2) * dx2dt;
         GlottalSample {

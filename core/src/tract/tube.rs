@@ -133,7 +133,8 @@ pub struct Tube {
     sections_a: Vec<f64>,
     sections_b: Vec<f64>,
     /// Reflection `k[j]` and transmission `t[j]` of the junction between sections
-    /// `j − 1` and `j` (index 0 unused).
+    /// `j − 1` and `j` (index 0 unused), each times the per-step loss gain, so that a
+    /// junction is four multiplications and two additions.
     k: Vec<f64>,
     t: Vec<f64>,
     lip_area: f64,
@@ -375,10 +376,13 @@ impl Tube {
         let (k, t) = (&self.k[1..n], &self.t[1..n]);
         let (from_left, from_right) = (&fwd[..n - 1], &bwd[1..n]);
         let (to_right, to_left) = (&mut fwd_next[1..n], &mut bwd_next[..n - 1]);
-        for j in 0..n - 1 {
-            let (f, b) = (from_left[j], from_right[j]);
-            to_right[j] = g * (t[j] * f - k[j] * b);
-            to_left[j] = g * (k[j] * f + t[j] * b);
+        // Zipped, so that the loop has no bounds checks and vectorises.
+        let waves_in = from_left.iter().zip(from_right);
+        let waves_out = to_right.iter_mut().zip(to_left.iter_mut());
+        for (((right, left), (&f, &b)), (&kj, &tj)) in waves_out.zip(waves_in).zip(k.iter().zip(t))
+        {
+            *right = tj * f - kj * b;
+            *left = kj * f + tj * b;
         }
         let arriving = fwd[n - 1];
         let reflected = match self.params.lips {
@@ -475,10 +479,11 @@ impl Tube {
         // SIMD lanes while a shape glides (it runs on every internal step then).
         let pairs = self.area[..n - 1].iter().zip(&self.area[1..n]);
         let coefficients = self.k[1..n].iter_mut().zip(&mut self.t[1..n]);
+        let g = self.loss_gain;
         for ((k, t), (&a, &b)) in coefficients.zip(pairs) {
             let s = a + b;
-            *k = (a - b) / s;
-            *t = 2.0 * (a * b).sqrt() / s;
+            *k = g * ((a - b) / s);
+            *t = g * (2.0 * (a * b).sqrt() / s);
         }
         let rho_c =
             self.params.radiation.air_density_kg_per_m3 * self.params.speed_of_sound_m_per_s;

@@ -8,7 +8,7 @@ pub mod source;
 
 pub use envelope::{Envelope, Stage};
 pub use patch::{MAX_VOICES, Patch, VoiceMode};
-pub use source::{Drive, Quality, SourceControl, SourceSettings, VoiceSource};
+pub use source::{Drive, Quality, SourceControl, SourceSettings, Steps, VoiceSource};
 
 use crate::dsp::{Noise, OnePole};
 use crate::glottis::{ConfigError, GlottisParams, ParamId};
@@ -461,17 +461,46 @@ impl Voice {
     }
 
     /// One output sample, Pa at the listener. Never allocates, locks or panics.
+    ///
+    /// The same as [`begin_tick`](Self::begin_tick), the source's steps, then
+    /// [`end_tick`](Self::end_tick).
     #[inline]
     pub fn tick(&mut self, patch: &Patch, controls: &VoiceControls) -> f64 {
+        match self.begin_tick(patch, controls) {
+            Begun::Done(out) => out,
+            Begun::Source(mut sample) => {
+                while !sample.steps.done() {
+                    self.source.substep(&mut sample.steps);
+                }
+                self.end_sample(&sample)
+            }
+        }
+    }
+
+    /// One oversampled step of the source for a sample begun with
+    /// [`begin_tick`](Self::begin_tick); nothing once its steps are done.
+    #[inline]
+    pub fn substep(&mut self, begun: &mut Begun) {
+        if let Begun::Source(sample) = begun {
+            self.source.substep(&mut sample.steps);
+        }
+    }
+
+    /// The first part of a sample: envelope, pitch and pressure, up to the source's steps.
+    /// The engine interleaves the steps of several voices (see
+    /// [`VoiceSource::begin`]) and then ends each one's sample with
+    /// [`end_tick`](Self::end_tick).
+    #[inline]
+    pub fn begin_tick(&mut self, patch: &Patch, controls: &VoiceControls) -> Begun {
         self.follow_length();
         if self.envelope.stage() == Stage::Idle && self.tract_fade == 0.0 {
             // Let the tract ring out after the source has stopped, then sleep.
             if self.quiet_samples >= DORMANT_SAMPLES {
-                return 0.0;
+                return Begun::Done(0.0);
             }
             let out = self.tracts.get(self.tract).tick(0.0);
             self.quiet_samples = if out.abs() < DORMANT_PA { self.quiet_samples + 1 } else { 0 };
-            return out;
+            return Begun::Done(out);
         }
         self.quiet_samples = 0;
         let level = self.envelope.tick();
@@ -522,7 +551,27 @@ impl Voice {
         glottis.l_m = self.level_cache.l_m;
         // Controls are checked by the engine; an invalid one leaves the last value.
         let _ = self.source.set_params(glottis);
-        let u = self.source.tick(&SourceControl { f0_hz, ps_pa, swing_m });
+        let steps = self.source.begin(&SourceControl { f0_hz, ps_pa, swing_m });
+        Begun::Source(SourceSample {
+            steps,
+            breathiness: controls.breathiness,
+            length_ratio: glottis.l_m / controls.glottis.l_m,
+        })
+    }
+
+    /// The last part of a sample whose source steps are done: aspiration and the tract,
+    /// Pa at the listener.
+    #[inline]
+    pub fn end_tick(&mut self, begun: &Begun) -> f64 {
+        match begun {
+            Begun::Done(out) => *out,
+            Begun::Source(sample) => self.end_sample(sample),
+        }
+    }
+
+    #[inline]
+    fn end_sample(&mut self, sample: &SourceSample) -> f64 {
+        let u = self.source.finish(&sample.steps);
 
         // Aspiration: band-limited noise carried by the flow, so it is loudest while the
         // glottis is open and stops with it.
@@ -532,8 +581,7 @@ impl Voice {
         let (c_hp, c_lp) = self.aspiration_coefficients;
         *hp_state += c_hp * hp;
         *lp_state += c_lp * (hp - *lp_state);
-        let length_ratio = glottis.l_m / controls.glottis.l_m;
-        let u = u * (1.0 + controls.breathiness * ASPIRATION_GAIN * *lp_state / length_ratio);
+        let u = u * (1.0 + sample.breathiness * ASPIRATION_GAIN * *lp_state / sample.length_ratio);
 
         let out = self.radiate(u);
         if out.is_finite() {
@@ -594,6 +642,32 @@ impl Voice {
         let shimmer_db = p.shimmer.next(p.shimmer_target);
         (jitter, (shimmer_db / 20.0 * core::f64::consts::LN_10).exp())
     }
+}
+
+/// A sample in progress between [`Voice::begin_tick`] and [`Voice::end_tick`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Begun {
+    /// The voice had no source to step (it rings out or sleeps): its output.
+    Done(f64),
+    /// The source's steps to take, then the rest of the sample.
+    Source(SourceSample),
+}
+
+impl SourceSample {
+    /// Whether the source has taken every step of the sample.
+    pub const fn done(&self) -> bool {
+        self.steps.done()
+    }
+}
+
+/// What [`Voice::end_tick`] needs from the first part of a source sample.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SourceSample {
+    steps: Steps,
+    breathiness: f64,
+    /// The length of glottis that carries the flow over the patch's (the level across the
+    /// range).
+    length_ratio: f64,
 }
 
 /// The slot for a tract kind, with tube `tube` for the tube.

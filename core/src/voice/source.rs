@@ -296,6 +296,31 @@ impl CycleTracker {
     }
 }
 
+/// One output sample's oversampled steps in progress: set up by [`VoiceSource::begin`],
+/// advanced by [`VoiceSource::substep`], read by [`VoiceSource::finish`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Steps {
+    /// The model time of one step, s.
+    h_s: f64,
+    /// The swing the drive regulates to, m.
+    target_m: f64,
+    /// Steps per output sample.
+    os: usize,
+    /// Steps still to take.
+    left: usize,
+    /// The latest step's flow (the output without oversampling), m³/s.
+    u: f64,
+    /// The fold ran away and was put to rest: the sample is 0.
+    stopped: bool,
+}
+
+impl Steps {
+    /// Whether every step of the sample has been taken.
+    pub const fn done(&self) -> bool {
+        self.left == 0
+    }
+}
+
 /// What a voice asks of its source for one output sample.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SourceControl {
@@ -523,58 +548,96 @@ impl VoiceSource {
     }
 
     /// One output sample of glottal flow, m³/s. Never allocates, locks or panics.
+    ///
+    /// The same as [`begin`](Self::begin), [`substep`](Self::substep) until the sample's
+    /// steps are done, then [`finish`](Self::finish).
     #[inline]
     pub fn tick(&mut self, control: &SourceControl) -> f64 {
+        let mut steps = self.begin(control);
+        while steps.left > 0 {
+            self.substep(&mut steps);
+        }
+        self.finish(&steps)
+    }
+
+    /// Sets up one output sample's oversampled steps for `control`.
+    ///
+    /// A sample in three parts lets a caller interleave the steps of several sources
+    /// (see [`Engine::process`](crate::engine::Engine::process)): each source's steps are
+    /// one chain of dependent arithmetic, and independent chains side by side keep the
+    /// processor busy where one alone waits on its divisions.
+    #[inline]
+    pub fn begin(&mut self, control: &SourceControl) -> Steps {
         let os = self.settings.quality.oversampling.max(1);
         let rate = (control.f0_hz / self.f_linear_hz * self.warp).clamp(0.0, 64.0);
         let h_s = rate / (self.fs_hz * os as f64);
         let ps = control.ps_pa.clamp(0.0, ParamId::Ps.spec().max);
         let _ = self.fold.glottis.set_param(ParamId::Ps, ps);
-        let target = control.swing_m;
         if self.fade > 0.0 {
             let _ = self.fading.glottis.set_param(ParamId::Ps, ps);
         }
-        let mut u = 0.0;
-        for _ in 0..os {
-            // The air first makes up for the tissue's own damping B/M (as it is now, so
-            // that a change of B never leaves a net negative damping behind), then
-            // regulates the swing.
-            let drive = match (self.settings.drive, self.settings.model) {
-                (Drive::Regulated, Model::Seesaw) => {
-                    let p = self.fold.glottis.params();
-                    let regulation = if self.regulated {
-                        self.regulation_per_s
-                    } else {
-                        REGULATOR_GAIN * self.f_linear_hz
-                    };
-                    p.b_n_s_per_m / p.m_kg + regulation
-                }
-                _ => 0.0,
-            };
-            self.fold.glottis.set_drive(drive);
-            let mut sub = self.fold.step(h_s, self.settings.quality.blamp);
-            if self.fade > 0.0 {
-                self.fading.glottis.set_drive(drive);
-                let old = self.fading.step(h_s, self.settings.quality.blamp);
-                sub = self.fade * old + (1.0 - self.fade) * sub;
-                self.fade = (self.fade - self.fade_step / os as f64).max(0.0);
-            }
-            let (x1, _) = self.fold.glottis.state();
-            if !x1.is_finite() || x1.abs() > DIVERGED_M {
-                // Not reached with parameters in their ranges; should a fold ever run
-                // away, it goes back to rest instead of staying lost.
-                self.rest();
-                return 0.0;
-            }
-            if let Some(cycle) = self.tracker.track(x1, h_s) {
-                self.on_cycle(cycle, target);
-            }
-            u = sub;
-            if os > 1 {
-                self.decimators[decimator_index(os)].push(sub);
-            }
+        Steps { h_s, target_m: control.swing_m, os, left: os, u: 0.0, stopped: false }
+    }
+
+    /// One oversampled step of the sample `steps` was begun for; nothing once its steps
+    /// are done.
+    #[inline]
+    pub fn substep(&mut self, steps: &mut Steps) {
+        if steps.left == 0 {
+            return;
         }
-        if os > 1 { self.decimators[decimator_index(os)].output() } else { u }
+        steps.left -= 1;
+        let (h_s, os) = (steps.h_s, steps.os);
+        // The air first makes up for the tissue's own damping B/M (as it is now, so that a
+        // change of B never leaves a net negative damping behind), then regulates the
+        // swing.
+        let drive = match (self.settings.drive, self.settings.model) {
+            (Drive::Regulated, Model::Seesaw) => {
+                let p = self.fold.glottis.params();
+                let regulation = if self.regulated {
+                    self.regulation_per_s
+                } else {
+                    REGULATOR_GAIN * self.f_linear_hz
+                };
+                p.b_n_s_per_m / p.m_kg + regulation
+            }
+            _ => 0.0,
+        };
+        self.fold.glottis.set_drive(drive);
+        let mut sub = self.fold.step(h_s, self.settings.quality.blamp);
+        if self.fade > 0.0 {
+            self.fading.glottis.set_drive(drive);
+            let old = self.fading.step(h_s, self.settings.quality.blamp);
+            sub = self.fade * old + (1.0 - self.fade) * sub;
+            self.fade = (self.fade - self.fade_step / os as f64).max(0.0);
+        }
+        let (x1, _) = self.fold.glottis.state();
+        if !x1.is_finite() || x1.abs() > DIVERGED_M {
+            // Not reached with parameters in their ranges; should a fold ever run away,
+            // it goes back to rest instead of staying lost, and the sample is 0.
+            self.rest();
+            *steps = Steps { left: 0, u: 0.0, stopped: true, ..*steps };
+            return;
+        }
+        if let Some(cycle) = self.tracker.track(x1, h_s) {
+            self.on_cycle(cycle, steps.target_m);
+        }
+        steps.u = sub;
+        if os > 1 {
+            self.decimators[decimator_index(os)].push(sub);
+        }
+    }
+
+    /// The flow of the sample whose steps are done, m³/s.
+    #[inline]
+    pub fn finish(&mut self, steps: &Steps) -> f64 {
+        if steps.stopped {
+            0.0
+        } else if steps.os > 1 {
+            self.decimators[decimator_index(steps.os)].output()
+        } else {
+            steps.u
+        }
     }
 
     /// Once per cycle: correct the tuning and the drive.

@@ -1,0 +1,147 @@
+//! Eq. (1)'s acceleration with eqs. (4)/(14), (5) and (12) folded into straight lines of
+//! the state, for the integrator's stages.
+//!
+//! Both exit laws make X2 a linear function of the state: eq. (4) gives
+//! `X2 = −r·X1 + r·X0`, eq. (14) gives `X2 = X1 − τ·Ẋ1`. So while an opening is open, eq.
+//! (5)'s area is a straight line in (X1, Ẋ1) too, and one RK4 stage is two lines, two
+//! selects for contact, one division for eq. (12) and a subtraction:
+//!
+//! ```text
+//! A1 = a1_x·X1 + a1_0                       (0 < A1, else the contact area)
+//! A2 = a2_x·X1 + (a2_v·Ẋ1 + a2_0)           (0 < A2, else the contact area)
+//! Ẍ1 = c·(A1 − A2)/A1 − (β·Ẋ1 + (K/M)·X1)   (c·… only while A1 > A2, eq. 12)
+//! ```
+//!
+//! with `c = S_M·Ps/(kt·M)` and `β = B/M − γ`. On the critical path from one stage's
+//! acceleration to the next there is one multiply-add per line, the division, and the last
+//! subtraction; the model's exit law is in the coefficients, not in a branch. These are
+//! the paper's expressions regrouped, equal to them to rounding (a test compares them with
+//! [`super::aero::Aero`]'s, which follow the paper term by term).
+
+use super::{GlottisParams, Model, aero::Aero};
+
+/// The coefficients of [the module's](self) lines for one parameter set, exit law and
+/// contact law.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Lines {
+    /// dA1/dX1 = 2L, m.
+    a1_x_m: f64,
+    /// A1 at X1 = 0: 2L·X01, m².
+    a1_0_m2: f64,
+    /// dA2/dX1: −2L·r (eq. 4) or 2L (eq. 14), m.
+    a2_x_m: f64,
+    /// dA2/dẊ1: 0 (eq. 4) or −2L·τ (eq. 14), m·s.
+    a2_v_m_s: f64,
+    /// A2 at rest: 2L·(X02 + r·X0) (eq. 4) or 2L·X02 (eq. 14), m².
+    a2_0_m2: f64,
+    /// Entry and exit areas while in contact, m² (see [`super::Contact`]).
+    a1_contact_m2: f64,
+    a2_contact_m2: f64,
+    /// S_M/(kt·M), m²/kg: times Ps, the force of a fully convergent glottis per mass.
+    force_per_pa_kg_m2: f64,
+    /// c = S_M·Ps/(kt·M), m/s² (eq. 12 over M).
+    force_per_kg_m_per_s2: f64,
+    /// B/M, 1/s.
+    b_per_s: f64,
+    /// K/M, 1/s².
+    k_per_s2: f64,
+}
+
+impl Lines {
+    pub(crate) fn new(p: &GlottisParams, model: Model, aero: &Aero) -> Self {
+        let two_l = aero.two_l_m;
+        let (a2_x_m, a2_v_m_s, a2_0_m2) = match model {
+            Model::Seesaw => (-two_l * p.r, 0.0, two_l * (p.x02_m + p.r * p.x0_m)),
+            Model::SurfaceWave => (two_l, -two_l * p.tau_s, two_l * p.x02_m),
+        };
+        let force_per_pa_kg_m2 = p.sm_m2 / (p.kt * p.m_kg);
+        Self {
+            a1_x_m: two_l,
+            a1_0_m2: two_l * p.x01_m,
+            a2_x_m,
+            a2_v_m_s,
+            a2_0_m2,
+            a1_contact_m2: aero.a1_contact_m2,
+            a2_contact_m2: aero.a2_contact_m2,
+            force_per_pa_kg_m2,
+            force_per_kg_m_per_s2: force_per_pa_kg_m2 * p.ps_pa,
+            b_per_s: aero.b_per_m_per_s,
+            k_per_s2: aero.k_per_m_per_s2,
+        }
+    }
+
+    /// Follows a new Ps: one multiplication.
+    #[inline]
+    pub(crate) fn set_pressure(&mut self, ps_pa: f64) {
+        self.force_per_kg_m_per_s2 = self.force_per_pa_kg_m2 * ps_pa;
+    }
+
+    /// β = B/M − γ for a drive γ (see `Glottis::set_drive`), 1/s.
+    #[inline(always)]
+    pub(crate) fn damping_per_s(&self, drive_per_s: f64) -> f64 {
+        self.b_per_s - drive_per_s
+    }
+
+    /// Ẍ1 at (X1, Ẋ1) with net damping `beta_per_s` (from
+    /// [`damping_per_s`](Self::damping_per_s)), m/s².
+    #[inline(always)]
+    pub(crate) fn acceleration(&self, x1_m: f64, v_m_per_s: f64, beta_per_s: f64) -> f64 {
+        let l1 = self.a1_x_m * x1_m + self.a1_0_m2;
+        let l2 = self.a2_x_m * x1_m + (self.a2_v_m_s * v_m_per_s + self.a2_0_m2);
+        let a1 = if l1 > 0.0 { l1 } else { self.a1_contact_m2 };
+        let a2 = if l2 > 0.0 { l2 } else { self.a2_contact_m2 };
+        let drive = if a1 > a2 { self.force_per_kg_m_per_s2 * (a1 - a2) / a1 } else { 0.0 };
+        drive - (beta_per_s * v_m_per_s + self.k_per_s2 * x1_m)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::glottis::Contact;
+
+    /// Eq. (1) term by term from eqs. (4)/(14), (5) and (12) as [`Aero`] writes them.
+    fn paper_acceleration(p: &GlottisParams, model: Model, aero: &Aero, x: f64, v: f64) -> f64 {
+        let x2 = match model {
+            Model::Seesaw => -p.r * (x - p.x0_m),
+            Model::SurfaceWave => x - p.tau_s * v,
+        };
+        let force = aero.force_n(aero.entry_area_m2(x), aero.exit_area_m2(x2));
+        (force - p.b_n_s_per_m * v - p.k_n_per_m * x) / p.m_kg
+    }
+
+    #[test]
+    fn lines_are_the_papers_equations_in_every_branch() {
+        let mut branches = std::collections::HashSet::new();
+        for model in Model::ALL {
+            for contact in [Contact::Paper, Contact::Sealed] {
+                let mut p = GlottisParams::table2_wave();
+                p.b_n_s_per_m = 0.02;
+                p.x0_m = 2e-4;
+                p.r = 1.3;
+                let aero = Aero::new(&p, contact);
+                let mut lines = Lines::new(&p, model, &aero);
+                lines.set_pressure(p.ps_pa);
+                let beta = lines.damping_per_s(0.0);
+                let mut worst: f64 = 0.0;
+                for i in -40..=40 {
+                    for j in -20..=20 {
+                        let (x, v) = (f64::from(i) * 5e-5, f64::from(j) * 0.05);
+                        let want = paper_acceleration(&p, model, &aero, x, v);
+                        let got = lines.acceleration(x, v, beta);
+                        let scale = p.k_n_per_m / p.m_kg * 2e-3 + want.abs();
+                        worst = worst.max((got - want).abs() / scale);
+                        let x2 = match model {
+                            Model::Seesaw => -p.r * (x - p.x0_m),
+                            Model::SurfaceWave => x - p.tau_s * v,
+                        };
+                        let (a1, a2) = (aero.entry_area_m2(x), aero.exit_area_m2(x2));
+                        branches.insert((x > -p.x01_m, x2 > -p.x02_m, a1 > a2));
+                    }
+                }
+                assert!(worst < 1e-13, "{model} {contact:?}: relative error {worst}");
+            }
+        }
+        assert!(branches.len() >= 6, "the grid reaches only {branches:?}");
+    }
+}
