@@ -457,3 +457,49 @@ fn a_held_vowel_keeps_its_pitch_and_formants_at_every_rate() {
         }
     }
 }
+
+/// Chords of four changing every 250 ms on eight voices for 12 s (each voice released,
+/// rung out and played again, over and over): every second must stay as loud as the
+/// first, and every chord must sound. A voice whose fold the release braked faster than
+/// the cycle tracker could follow used to stop for good: after 9 s of this scene the
+/// output had fallen from −16 to −59 dB, and the dead folds decayed into subnormal
+/// numbers that made each block 9 times slower.
+#[test]
+fn chords_played_over_and_over_keep_sounding() {
+    let fs = 48_000.0;
+    let mut e = Engine::new(Patch { voices: 8, ..Patch::default() }, fs).unwrap();
+    let chord_len = (0.25 * fs) as usize;
+    let mut held: Vec<u8> = Vec::new();
+    let mut chord_db = Vec::new();
+    let mut second_db = Vec::new();
+    let (mut chord_energy, mut second_energy) = (0.0, 0.0);
+    for n in 0..(12.0 * fs) as usize {
+        if n % chord_len == 0 {
+            let c = n / chord_len;
+            for &key in &held {
+                e.handle(Event::NoteOff { key });
+            }
+            held = (0..4).map(|k| 40 + ((c * 5 + k * 4) % 36) as u8).collect();
+            for &key in &held {
+                e.handle(Event::NoteOn { key, velocity: 0.6 + 0.1 * f64::from(key % 4) });
+            }
+        }
+        let y = e.tick();
+        chord_energy += y * y;
+        second_energy += y * y;
+        if (n + 1) % chord_len == 0 {
+            chord_db.push(10.0 * (chord_energy / chord_len as f64).log10());
+            chord_energy = 0.0;
+        }
+        if (n + 1) % fs as usize == 0 {
+            second_db.push(10.0 * (second_energy / fs).log10());
+            second_energy = 0.0;
+        }
+    }
+    let quietest = chord_db.iter().copied().fold(f64::INFINITY, f64::min);
+    println!("seconds, dB: {second_db:.1?}; quietest chord {quietest:.1} dB");
+    for (s, db) in second_db.iter().enumerate() {
+        assert!((db - second_db[0]).abs() < 3.0, "second {s}: {db:.1} dB vs {:.1}", second_db[0]);
+    }
+    assert!(quietest > second_db[0] - 6.0, "a chord fell to {quietest:.1} dB");
+}

@@ -274,6 +274,20 @@ impl Glottis {
         Ok(())
     }
 
+    /// Rounds a displacement below 1e−30 m and a velocity below 1e−27 m/s to exactly 0.
+    /// A fold braked to a standstill over a long release would otherwise decay into
+    /// subnormal numbers, which cost many times normal ones on x86; nothing physical is
+    /// that small, and a fold at exact rest stays there.
+    #[inline]
+    pub fn flush_tiny(&mut self) {
+        if self.x1_m.abs() < 1e-30 {
+            self.x1_m = 0.0;
+        }
+        if self.v_m_per_s.abs() < 1e-27 {
+            self.v_m_per_s = 0.0;
+        }
+    }
+
     /// Current entry displacement X1, m, and velocity Ẋ1, m/s.
     pub const fn state(&self) -> (f64, f64) {
         (self.x1_m, self.v_m_per_s)

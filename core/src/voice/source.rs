@@ -79,6 +79,12 @@ const TUNING_GAIN: f64 = 0.5;
 /// √(K/M)/2π is left at the limit).
 const WARP_RANGE: (f64, f64) = (0.5, 2.0);
 
+/// A fold that has not crossed its centre for this many of its nominal periods has
+/// stalled: it stands still, or swings below the tracker's hysteresis after braking
+/// harder than half its swing per cycle. The drive then regulates on the swing seen
+/// since the last crossing, and the tracker looks for crossings around where the fold is.
+const STALL_PERIODS: f64 = 2.0;
+
 /// Start of a fold at rest, as a fraction of the target swing (regulated seesaw).
 const SEED_FRACTION: f64 = 0.3;
 
@@ -294,6 +300,14 @@ impl CycleTracker {
     fn swing_m(&self) -> f64 {
         if self.max_m >= self.min_m { 0.5 * (self.max_m - self.min_m) } else { 0.0 }
     }
+
+    /// Looks for crossings afresh around `x_m` (no hysteresis, not armed) and returns the
+    /// swing seen since the last crossing, m.
+    fn restart(&mut self, x_m: f64) -> f64 {
+        let swing_m = self.swing_m();
+        *self = Self { center_m: x_m, prev_x_m: x_m, min_m: x_m, max_m: x_m, ..Self::new() };
+        swing_m
+    }
 }
 
 /// One output sample's oversampled steps in progress: set up by [`VoiceSource::begin`],
@@ -472,9 +486,17 @@ impl VoiceSource {
 
     /// Sets a fold at rest moving (note-on) towards a swing of `swing_m`; a fold already
     /// moving is left alone.
+    ///
+    /// Whether it moves is judged from its state now, `√((X1 − centre)² + (Ẋ1/ω)²)` with
+    /// ω = 2π·√(K/M)/2π, not from the swing the tracker saw since its last crossing: a fold
+    /// braked to a standstill keeps the large extremes of its last crossing there, and was
+    /// once taken for a moving one and never started again.
     pub fn start(&mut self, swing_m: f64) {
         let target = swing_m;
-        if self.tracker.swing_m() > 0.05 * target {
+        let (x, v) = self.fold.glottis.state();
+        let omega = core::f64::consts::TAU * self.f_linear_hz;
+        let swing_now = (x - self.tracker.center_m).hypot(v / omega);
+        if swing_now > 0.05 * target {
             return;
         }
         let seed = match (self.settings.model, self.settings.drive) {
@@ -619,8 +641,12 @@ impl VoiceSource {
             *steps = Steps { left: 0, u: 0.0, stopped: true, ..*steps };
             return;
         }
+        self.fold.glottis.flush_tiny();
         if let Some(cycle) = self.tracker.track(x1, h_s) {
             self.on_cycle(cycle, steps.target_m);
+        } else if self.tracker.since_crossing_s > STALL_PERIODS / self.f_linear_hz {
+            let swing_m = self.tracker.restart(x1);
+            self.regulate(swing_m, STALL_PERIODS / self.f_linear_hz, steps.target_m);
         }
         steps.u = sub;
         if os > 1 {
@@ -646,10 +672,16 @@ impl VoiceSource {
             let measured = (cycle.period_s * self.f_linear_hz).clamp(WARP_RANGE.0, WARP_RANGE.1);
             self.warp += TUNING_GAIN * (measured - self.warp);
         }
+        self.regulate(cycle.amplitude_m, cycle.period_s, target_m);
+    }
+
+    /// Sets the drive for a swing of `amplitude_m` measured over `period_s` against a
+    /// target of `target_m`.
+    fn regulate(&mut self, amplitude_m: f64, period_s: f64, target_m: f64) {
         // The fold's period lies within the tuning range; outside it, use the nominal one.
         let nominal = 1.0 / self.f_linear_hz;
-        let period = cycle.period_s.clamp(WARP_RANGE.0 * nominal, WARP_RANGE.1 * nominal);
-        let ratio = if target_m > 0.0 { cycle.amplitude_m / target_m } else { f64::INFINITY };
+        let period = period_s.clamp(WARP_RANGE.0 * nominal, WARP_RANGE.1 * nominal);
+        let ratio = if target_m > 0.0 { amplitude_m / target_m } else { f64::INFINITY };
         let g = (REGULATOR_GAIN * (1.0 - ratio * ratio)).max(-MAX_BRAKING);
         let g = if g.is_finite() { g } else { -MAX_BRAKING };
         // The air first makes up for the tissue's own damping B/M, then regulates.
