@@ -63,6 +63,20 @@ wait_for "xdpyinfo -display $display || xdotool getmouselocation" 10
 echo "== JACK: a looped note in, a recording out"
 export JACK_NO_AUDIO_RESERVATION=1
 export JACK_DEFAULT_SERVER="fulcrum-test-$$"
+# A JACK server that was killed before it could unregister stays in JACK's shared-memory
+# registry, and once the registry is full jackd refuses to start ("Too many servers
+# already active"): a machine that ran these tests many times ends there. With no JACK
+# server running, nothing in the registry is live, so it is cleared.
+jack_running() {
+  local comm
+  for comm in /proc/[0-9]*/comm; do
+    case "$(cat "$comm" 2>/dev/null)" in jackd | jackdmp) return 0 ;; esac
+  done
+  return 1
+}
+if ! jack_running; then
+  rm -rf /dev/shm/jack-shm-registry /dev/shm/jack_* /dev/shm/jack-*
+fi
 # Synchronous: the dummy driver waits for every client's cycle, so a late cycle on a
 # loaded machine delays the graph instead of dropping audio from the recording (in the
 # default asynchronous mode the recording lost dozens of periods to xruns).

@@ -498,7 +498,10 @@ fn tick_lanes(
             *b = v.begin_tick(p, &c.voice);
         }
     }
-    for _ in 0..p.quality.oversampling.max(1) {
+    // Each voice takes its own number of steps (a sample whose fold ran away has none
+    // left); a step of a voice that is done is nothing.
+    let steps = begun.iter().map(Begun::steps_left).max().unwrap_or(0);
+    for _ in 0..steps {
         for (lane, b) in lanes.iter_mut().zip(&mut begun) {
             if let Some((_, v)) = lane {
                 v.substep(b);
@@ -507,13 +510,6 @@ fn tick_lanes(
     }
     for (lane, b) in lanes.iter_mut().zip(&mut begun) {
         if let Some((i, v)) = lane {
-            // A source whose patch asked for more steps than the engine's quality (not
-            // the case: both come from one patch) would still finish its own.
-            while let Begun::Source(s) = b
-                && !s.done()
-            {
-                v.substep(b);
-            }
             *out_pa += v.end_tick(b);
             seen(*i, v);
         }

@@ -469,7 +469,7 @@ impl Voice {
         match self.begin_tick(patch, controls) {
             Begun::Done(out) => out,
             Begun::Source(mut sample) => {
-                while !sample.steps.done() {
+                while sample.steps.left() > 0 {
                     self.source.substep(&mut sample.steps);
                 }
                 self.end_sample(&sample)
@@ -653,10 +653,13 @@ pub enum Begun {
     Source(SourceSample),
 }
 
-impl SourceSample {
-    /// Whether the source has taken every step of the sample.
-    pub const fn done(&self) -> bool {
-        self.steps.done()
+impl Begun {
+    /// The source steps still to take before [`Voice::end_tick`].
+    pub const fn steps_left(&self) -> usize {
+        match self {
+            Self::Done(_) => 0,
+            Self::Source(sample) => sample.steps.left(),
+        }
     }
 }
 

@@ -329,9 +329,9 @@ pub struct Steps {
 }
 
 impl Steps {
-    /// Whether every step of the sample has been taken.
-    pub const fn done(&self) -> bool {
-        self.left == 0
+    /// The steps still to take.
+    pub const fn left(&self) -> usize {
+        self.left
     }
 }
 
