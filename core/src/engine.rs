@@ -396,9 +396,10 @@ impl Engine {
     /// Fills `out` with the next samples. Never allocates, locks or panics.
     ///
     /// The same output as [`tick`](Self::tick) sample by sample, bit for bit, computed
-    /// voice by voice over chunks of [`CHUNK`] samples: each voice's state stays in cache
-    /// for a whole chunk, and a sleeping voice is skipped once per chunk instead of being
-    /// visited on every sample.
+    /// over chunks of 64 samples, up to four voices at a time with their oversampled source
+    /// steps interleaved: the voices' state stays in cache for a whole chunk, one voice's
+    /// chain of RK4 stages runs while another's waits on a division, and a sleeping voice
+    /// is skipped once per chunk instead of being visited on every sample.
     pub fn process(&mut self, out: &mut [f32]) {
         self.process_observed(out, &mut ());
     }

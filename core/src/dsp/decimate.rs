@@ -61,13 +61,13 @@ const LANES: usize = 8;
 ///
 /// The history is kept twice over (each sample is written at `pos` and `pos + len`), so
 /// the newest `len` samples always lie in one contiguous slice and the output is one dot
-/// product with the taps, summed in [`LANES`] partial sums. The taps are padded with
-/// zeros to a multiple of [`LANES`]. Against a single running sum in tap order, this
+/// product with the taps, summed in `LANES` partial sums. The taps are padded with
+/// zeros to a multiple of `LANES`. Against a single running sum in tap order, this
 /// changes the output only by the rounding of the sum (about 1e−16 of it).
 #[derive(Clone, Debug)]
 pub struct Decimator {
     /// Taps, oldest sample first (the impulse response reversed), zero-padded at the old
-    /// end to a multiple of [`LANES`].
+    /// end to a multiple of `LANES`.
     taps: Vec<f64>,
     /// Two copies of the last `taps.len()` inputs.
     ring: Vec<f64>,
@@ -93,7 +93,7 @@ impl Decimator {
     }
 
     /// The impulse response, newest input first (`h[0]` weighs the newest sample), then
-    /// the few zeros that pad it to a multiple of [`LANES`].
+    /// the few zeros that pad it to a multiple of `LANES`.
     pub fn impulse_response(&self) -> impl Iterator<Item = f64> + '_ {
         self.taps.iter().rev().copied()
     }

@@ -1,5 +1,6 @@
-//! Geometry and aerodynamics shared by both glottis models: the areas of eq. (5), the
-//! driving force of eqs. (6)–(12) and the flow of eq. (13).
+//! Geometry and aerodynamics shared by both glottis models: the areas of eq. (5) and the
+//! flow of eq. (13), and, as the reference of the integrator's tests, the driving force of
+//! eqs. (6)–(12) term by term (the integrator uses it regrouped, see `super::lines`).
 //!
 //! These are the paper's equations as printed, including two physically odd details kept
 //! on purpose so that the paper's figures are reproduced exactly:
@@ -24,7 +25,7 @@ pub enum Contact {
     Sealed,
 }
 
-/// Per-parameter-set constants of eqs. (5), (12) and (13), computed once whenever a
+/// Per-parameter-set constants of eqs. (5) and (13), computed once whenever a
 /// parameter changes so that the per-sample path only multiplies and adds.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct Aero {
@@ -38,16 +39,8 @@ pub(crate) struct Aero {
     pub a1_contact_m2: f64,
     /// Exit area while in contact: `2L·X02` (paper) or 0 (sealed), m².
     pub a2_contact_m2: f64,
-    /// S_M·Ps/kt, N: the force of eq. (12) for a fully convergent glottis (A2/A1 → 0).
-    pub force_n: f64,
     /// sqrt(2·Ps/(kt·ρ)), m/s: the particle velocity of eq. (13).
     pub flow_velocity_m_per_s: f64,
-    /// 1/M, 1/kg.
-    pub inv_m_per_kg: f64,
-    /// B/M, 1/s.
-    pub b_per_m_per_s: f64,
-    /// K/M, 1/s².
-    pub k_per_m_per_s2: f64,
 }
 
 impl Aero {
@@ -62,11 +55,7 @@ impl Aero {
             x02_m: p.x02_m,
             a1_contact_m2: leak * 2.0 * p.l_m * p.x01_m,
             a2_contact_m2: leak * 2.0 * p.l_m * p.x02_m,
-            force_n: p.sm_m2 * p.ps_pa / p.kt,
             flow_velocity_m_per_s: (2.0 * p.ps_pa / (p.kt * p.rho_kg_per_m3)).sqrt(),
-            inv_m_per_kg: 1.0 / p.m_kg,
-            b_per_m_per_s: p.b_n_s_per_m / p.m_kg,
-            k_per_m_per_s2: p.k_n_per_m / p.m_kg,
         }
     }
 
@@ -74,7 +63,6 @@ impl Aero {
     /// result is identical to building anew).
     #[inline]
     pub(crate) fn set_pressure(&mut self, p: &GlottisParams) {
-        self.force_n = p.sm_m2 * p.ps_pa / p.kt;
         self.flow_velocity_m_per_s = (2.0 * p.ps_pa / (p.kt * p.rho_kg_per_m3)).sqrt();
     }
 
@@ -96,12 +84,6 @@ impl Aero {
         if x2_m > -self.x02_m { self.two_l_m } else { 0.0 }
     }
 
-    /// Eq. (12): the driving force F_M = S_M·(Ps/kt)·(1 − A2/A1) if A1 > A2, else 0, N.
-    #[cfg(test)]
-    pub(crate) fn force_n(&self, a1_m2: f64, a2_m2: f64) -> f64 {
-        if a1_m2 > a2_m2 { self.force_n * (1.0 - a2_m2 / a1_m2) } else { 0.0 }
-    }
-
     /// Eq. (13): the volume flow U = sqrt(2Ps/(kt·ρ))·A2, m³/s.
     #[inline(always)]
     pub(crate) fn flow_m3_per_s(&self, a2_m2: f64) -> f64 {
@@ -111,6 +93,14 @@ impl Aero {
 
 /// Eq. (5): `2L(X0i + Xi)` if `Xi > −X0i`, else the contact area (the leak `2L·X0i` of
 /// the paper, or 0 when sealed).
+/// Eq. (12) term by term: the driving force F_M = S_M·(Ps/kt)·(1 − A2/A1) if A1 > A2,
+/// else 0, N. The integrator uses the same force regrouped (see `super::lines`); this is
+/// the reference its tests compare with.
+#[cfg(test)]
+pub(crate) fn force_n(p: &GlottisParams, a1_m2: f64, a2_m2: f64) -> f64 {
+    if a1_m2 > a2_m2 { p.sm_m2 * p.ps_pa / p.kt * (1.0 - a2_m2 / a1_m2) } else { 0.0 }
+}
+
 #[inline(always)]
 fn opening_area(two_l_m: f64, rest_m: f64, contact_m2: f64, x_m: f64) -> f64 {
     if x_m > -rest_m { two_l_m * (rest_m + x_m) } else { contact_m2 }
@@ -136,9 +126,9 @@ mod tests {
 
     #[test]
     fn force_is_zero_for_a_divergent_glottis() {
-        let a = Aero::new(&GlottisParams::fig3(), Contact::Paper);
-        assert_eq!(a.force_n(1e-6, 2e-6), 0.0);
-        let f = a.force_n(2e-6, 1e-6);
+        let p = GlottisParams::fig3();
+        assert_eq!(force_n(&p, 1e-6, 2e-6), 0.0);
+        let f = force_n(&p, 2e-6, 1e-6);
         assert!((f - 4.2e-5 * 300.0 / 1.1 * 0.5).abs() < 1e-15);
     }
 

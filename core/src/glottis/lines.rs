@@ -16,7 +16,7 @@
 //! acceleration to the next there is one multiply-add per line, the division, and the last
 //! subtraction; the model's exit law is in the coefficients, not in a branch. These are
 //! the paper's expressions regrouped, equal to them to rounding (a test compares them with
-//! [`super::aero::Aero`]'s, which follow the paper term by term).
+//! the paper's terms as [`super::aero`] writes them).
 
 use super::{GlottisParams, Model, aero::Aero};
 
@@ -65,8 +65,8 @@ impl Lines {
             a2_contact_m2: aero.a2_contact_m2,
             force_per_pa_kg_m2,
             force_per_kg_m_per_s2: force_per_pa_kg_m2 * p.ps_pa,
-            b_per_s: aero.b_per_m_per_s,
-            k_per_s2: aero.k_per_m_per_s2,
+            b_per_s: p.b_n_s_per_m / p.m_kg,
+            k_per_s2: p.k_n_per_m / p.m_kg,
         }
     }
 
@@ -98,15 +98,16 @@ impl Lines {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::glottis::Contact;
+    use crate::glottis::{Contact, aero};
 
-    /// Eq. (1) term by term from eqs. (4)/(14), (5) and (12) as [`Aero`] writes them.
+    /// Eq. (1) term by term from eqs. (4)/(14), (5) and (12), with [`Aero`]'s areas and
+    /// [`aero::force_n`].
     fn paper_acceleration(p: &GlottisParams, model: Model, aero: &Aero, x: f64, v: f64) -> f64 {
         let x2 = match model {
             Model::Seesaw => -p.r * (x - p.x0_m),
             Model::SurfaceWave => x - p.tau_s * v,
         };
-        let force = aero.force_n(aero.entry_area_m2(x), aero.exit_area_m2(x2));
+        let force = aero::force_n(p, aero.entry_area_m2(x), aero.exit_area_m2(x2));
         (force - p.b_n_s_per_m * v - p.k_n_per_m * x) / p.m_kg
     }
 
