@@ -76,6 +76,12 @@ impl Lines {
         self.force_per_kg_m_per_s2 = self.force_per_pa_kg_m2 * ps_pa;
     }
 
+    /// B/M, 1/s.
+    #[inline(always)]
+    pub(crate) const fn b_per_s(&self) -> f64 {
+        self.b_per_s
+    }
+
     /// β = B/M − γ for a drive γ (see `Glottis::set_drive`), 1/s.
     #[inline(always)]
     pub(crate) fn damping_per_s(&self, drive_per_s: f64) -> f64 {

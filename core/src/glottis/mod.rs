@@ -288,6 +288,12 @@ impl Glottis {
         }
     }
 
+    /// B/M of the parameters in use, 1/s (computed once per parameter set).
+    #[inline]
+    pub const fn damping_per_mass_per_s(&self) -> f64 {
+        self.lines.b_per_s()
+    }
+
     /// Current entry displacement X1, m, and velocity Ẋ1, m/s.
     pub const fn state(&self) -> (f64, f64) {
         (self.x1_m, self.v_m_per_s)

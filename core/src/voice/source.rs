@@ -615,13 +615,12 @@ impl VoiceSource {
         // swing.
         let drive = match (self.settings.drive, self.settings.model) {
             (Drive::Regulated, Model::Seesaw) => {
-                let p = self.fold.glottis.params();
                 let regulation = if self.regulated {
                     self.regulation_per_s
                 } else {
                     REGULATOR_GAIN * self.f_linear_hz
                 };
-                p.b_n_s_per_m / p.m_kg + regulation
+                self.fold.glottis.damping_per_mass_per_s() + regulation
             }
             _ => 0.0,
         };
