@@ -616,15 +616,14 @@ fn legato_glides_to_an_overlapping_note_and_mono_jumps_with_one_voice() {
 }
 
 /// The most the discrete-time processing may delay the output behind the physics, host
-/// samples. The source at 4× comes out 1.2 samples late (its minimum-phase decimator's
-/// 1.95 samples, the least an 80 dB stopband from half the output rate allows, less the
-/// 0.75 by which its fold runs ahead; `VoiceSource::delay_samples`) and each tract's
-/// radiation by half a step: within 2 samples. Where the tube runs oversampled (at 44.1
-/// and 48 kHz), its own minimum-phase decimator adds 1.6 samples more, 3.1 in all. The
-/// linear-phase decimators before them made it 47.5 samples at 48 kHz.
-fn max_delay_samples(tube_decimates: bool) -> f64 {
-    if tube_decimates { 3.5 } else { 2.0 }
-}
+/// samples. The source at the default 2× comes out 1.15 samples late through its decimator
+/// (the minimum-phase decimator's 1.65 samples, near the least an 80 dB stopband from half
+/// the output rate allows, less the 0.5 by which its fold runs ahead;
+/// `VoiceSource::delay_samples`) and each tract's radiation by half a step: within 2
+/// samples. Where the tube runs at the source's rate (at 44.1 and 48 kHz) it takes the
+/// flow undecimated and its own decimator serves both: 1.4 samples. A decimator each made
+/// it 3.0, and the linear-phase decimators before them 47.5 samples at 48 kHz.
+const MAX_DELAY_SAMPLES: f64 = 2.0;
 
 /// Delay of `x` behind `reference`, samples: the lag (within ±`max_lag`) of the largest
 /// cross-correlation, refined by a parabola through it and its neighbours.
@@ -675,7 +674,7 @@ fn bring_down(x: &[f64], k: usize) -> Vec<f64> {
 
 /// The output's delay behind the note-on, measured against a render without any decimator
 /// by cross-correlation over the first 60 ms, is the delay the engine reports, within a
-/// quarter of a sample, and at most [`max_delay_samples`], at 44.1, 48 and 96 kHz through
+/// quarter of a sample, and at most [`MAX_DELAY_SAMPLES`], at 44.1, 48 and 96 kHz through
 /// the tube and through the formant filter, for notes 45, 57 and 69.
 ///
 /// The reference plays the same note from the same event with the source not oversampled
@@ -695,7 +694,6 @@ fn the_output_lags_the_note_on_by_the_reported_delay_of_a_few_samples() {
             } else {
                 1
             };
-            let limit = max_delay_samples(k > 1);
             for key in [45, 57, 69] {
                 let mut e = engine(patch, fs);
                 let mut r = engine(Patch { quality: plain, ..patch }, k as f64 * fs);
@@ -712,7 +710,7 @@ fn the_output_lags_the_note_on_by_the_reported_delay_of_a_few_samples() {
                 );
                 let what = format!("{tract} at {fs} Hz, note {key}");
                 assert!((delay - e.delay_samples()).abs() < 0.25, "{what}: {delay}");
-                assert!(delay <= limit, "{what}: {delay} samples");
+                assert!(delay <= MAX_DELAY_SAMPLES, "{what}: {delay} samples");
                 assert_eq!(e.latency_samples(), delay.round() as u32, "{what}");
             }
         }

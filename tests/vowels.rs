@@ -311,6 +311,40 @@ fn sample_rate_change_keeps_the_vowel() {
     assert!(Tract::new(TractKind::Formant, f64::NAN, Vowel::Iy, &TractParams::default()).is_err());
 }
 
+/// A tube fed at its internal rate (what an oversampled source at that rate gives it)
+/// sounds as one fed the same flow at the host rate, which it interpolates up: the flow's
+/// samples go in oldest first, the last at the host sample's instant. A slow, smooth flow
+/// (150 and 600 Hz), where the interpolation is close to exact: the two outputs differ by
+/// less than 1e−3 of their RMS (3.8e−4 measured). Feeding the flow one internal step early
+/// makes them differ by 2%. (The order within a host sample barely shows: swapping two
+/// neighbours is an image at the internal rate's Nyquist frequency, which the decimator
+/// removes.)
+#[test]
+fn a_tube_fed_at_its_internal_rate_sounds_as_one_fed_at_the_host_rate() {
+    let fs = 48_000.0;
+    let make = || Tract::new(TractKind::Tube, fs, Vowel::Aa, &TractParams::default()).unwrap();
+    let (mut host, mut internal) = (make(), make());
+    let k = internal.input_factor();
+    assert_eq!(k, 2, "the tube runs at twice 48 kHz");
+    let tau = std::f64::consts::TAU;
+    let flow =
+        |t: f64| 2e-4 * (1.0 + 0.5 * (tau * 150.0 * t).sin() + 0.2 * (tau * 600.0 * t).cos());
+    let (mut diff, mut energy) = (0.0, 0.0);
+    for n in 0..9_600 {
+        let t = n as f64 / fs;
+        let a = host.tick(flow(t));
+        let us: Vec<f64> = (1..=k).map(|m| flow(t - (k - m) as f64 / (k as f64 * fs))).collect();
+        let b = internal.tick_at_input_rate(&us);
+        if n >= 2_400 {
+            diff += (a - b) * (a - b);
+            energy += a * a;
+        }
+    }
+    let relative = (diff / energy).sqrt();
+    println!("tube fed at its internal rate against the host rate: {relative:.2e} of the RMS");
+    assert!(relative < 1e-3, "{relative:.2e}");
+}
+
 // ---- golden renders ------------------------------------------------------------------
 
 const GOLDEN_FS_HZ: f64 = 48_000.0;

@@ -342,6 +342,29 @@ impl Tract {
         }
     }
 
+    /// The multiple of the host rate at which the tract takes its flow in
+    /// [`tick_at_input_rate`](Self::tick_at_input_rate): the tube's internal factor
+    /// ([`Tube::internal_factor`]), 1 for the others.
+    #[inline]
+    pub fn input_factor(&self) -> usize {
+        match self {
+            Self::Tube(t) => t.internal_factor(),
+            Self::Formant(_) | Self::None(_) => 1,
+        }
+    }
+
+    /// One host sample from flow at [`input_factor`](Self::input_factor) times the host
+    /// rate, oldest first (see [`Tube::tick_at_internal_rate`]); the formant filter and
+    /// the bypass take the last sample.
+    #[inline]
+    pub fn tick_at_input_rate(&mut self, u_m3_per_s: &[f64]) -> f64 {
+        match self {
+            Self::Tube(t) => t.tick_at_internal_rate(u_m3_per_s),
+            Self::Formant(f) => f.tick(u_m3_per_s.last().copied().unwrap_or(0.0)),
+            Self::None(b) => b.tick(u_m3_per_s.last().copied().unwrap_or(0.0)),
+        }
+    }
+
     /// The whole output for the flow `u` (offline; allocates the result).
     pub fn process(&mut self, u: &[f64]) -> Vec<f64> {
         u.iter().map(|&x| self.tick(x)).collect()

@@ -330,6 +330,12 @@ impl Tube {
         self.snap();
     }
 
+    /// The multiple of the host rate the tube runs at: [`tick_at_internal_rate`]
+    /// (Self::tick_at_internal_rate) takes this many flow samples per host sample.
+    pub const fn internal_factor(&self) -> usize {
+        self.factor
+    }
+
     /// One host sample: glottal flow `u_m3_per_s` in, radiated pressure out, Pa.
     #[inline]
     pub fn tick(&mut self, u_m3_per_s: f64) -> f64 {
@@ -340,15 +346,52 @@ impl Tube {
             // Linear interpolation up to the internal rate: its images lie above the host
             // band and the decimator removes them.
             let ui = self.u_prev + (u - self.u_prev) * (m as f64 * step);
-            out = self.step(ui);
-            if let Some(d) = &mut self.decimator {
-                d.push(out);
-            }
+            out = self.step_and_decimate(ui);
         }
         self.u_prev = u;
+        self.host_output(out)
+    }
+
+    /// One host sample from flow already sampled at the internal rate, oldest first, Pa:
+    /// `u_m3_per_s` holds [`internal_factor`](Self::internal_factor) samples (the
+    /// first that many are taken; a shorter slice is padded with its last sample). The
+    /// last one is at the host sample's instant, as in [`tick`](Self::tick), which
+    /// interpolates them from one host sample to the next instead.
+    ///
+    /// An oversampled glottal source at the tube's rate feeds it this way without being
+    /// decimated first: one low-pass in the chain instead of two, which saves the
+    /// source's decimator and its delay (1.65 host samples at 2×).
+    #[inline]
+    pub fn tick_at_internal_rate(&mut self, u_m3_per_s: &[f64]) -> f64 {
+        let mut out = 0.0;
+        let mut u = self.u_prev;
+        for m in 0..self.factor {
+            if let Some(&x) = u_m3_per_s.get(m) {
+                u = if x.is_finite() { x } else { 0.0 };
+            }
+            out = self.step_and_decimate(u);
+        }
+        self.u_prev = u;
+        self.host_output(out)
+    }
+
+    /// One internal step whose output goes into the decimator, if there is one.
+    #[inline]
+    fn step_and_decimate(&mut self, u: f64) -> f64 {
+        let out = self.step(u);
+        if let Some(d) = &mut self.decimator {
+            d.push(out);
+        }
+        out
+    }
+
+    /// The host sample after the internal steps of one host sample: the decimator's
+    /// output, or the last step's without one.
+    #[inline]
+    fn host_output(&self, last: f64) -> f64 {
         match &self.decimator {
             Some(d) => d.output(),
-            None => out,
+            None => last,
         }
     }
 

@@ -8,7 +8,9 @@ pub mod source;
 
 pub use envelope::{Envelope, Stage};
 pub use patch::{MAX_VOICES, Patch, VoiceMode};
-pub use source::{Drive, Quality, SourceControl, SourceSettings, Steps, VoiceSource};
+pub use source::{
+    Drive, MAX_OVERSAMPLING, Quality, SourceControl, SourceSettings, Steps, VoiceSource,
+};
 
 use crate::dsp::{Noise, OnePole};
 use crate::glottis::{ConfigError, GlottisParams, ParamId};
@@ -319,12 +321,21 @@ impl Voice {
     /// samples: from the fold's motion (and so from a note-on) to the output, the source's
     /// ([`VoiceSource::delay_samples`]) plus its tract's ([`Tract::delay_samples`]). What
     /// the physics takes, the sound's travel through the tube (L/c, 0.49 ms at 17 cm) and
-    /// the build-up of its resonances, belongs to the instrument and is not counted. With
-    /// the default quality (4×): 3.1 samples through the tube at 44.1 and 48 kHz, 1.7 at
-    /// 96 kHz, 1.7 through the formant filter at any rate (measured from the output by
-    /// `tests/voice.rs`); the linear-phase decimators before made it 47.5 at 48 kHz.
+    /// the build-up of its resonances, belongs to the instrument and is not counted. A
+    /// tube that runs at the source's rate takes the flow undecimated
+    /// ([`VoiceSource::own_rate_delay_samples`]), the other tracts decimated. With the
+    /// default quality (2×): 1.4 samples through the tube at 44.1 and 48 kHz (its internal
+    /// rate is the source's), 1.6 at 96 kHz, 1.6 through the formant filter at any rate
+    /// (measured from the output by `tests/voice.rs`); two decimators in series made it
+    /// 3.0 at 48 kHz, and linear-phase ones 47.5.
     pub fn delay_samples(&self) -> f64 {
-        self.source.delay_samples() + self.tracts.peek(self.tract).delay_samples()
+        let tract = self.tracts.peek(self.tract);
+        let source = if takes_own_rate(tract, self.source.oversampling()) {
+            self.source.own_rate_delay_samples()
+        } else {
+            self.source.delay_samples()
+        };
+        source + tract.delay_samples()
     }
 
     /// [`delay_samples`](Self::delay_samples) rounded to whole samples: the latency to
@@ -571,8 +582,6 @@ impl Voice {
 
     #[inline]
     fn end_sample(&mut self, sample: &SourceSample) -> f64 {
-        let u = self.source.finish(&sample.steps);
-
         // Aspiration: band-limited noise carried by the flow, so it is loudest while the
         // glottis is open and stops with it.
         let white = self.noise.gaussian();
@@ -581,9 +590,17 @@ impl Voice {
         let (c_hp, c_lp) = self.aspiration_coefficients;
         *hp_state += c_hp * hp;
         *lp_state += c_lp * (hp - *lp_state);
-        let u = u * (1.0 + sample.breathiness * ASPIRATION_GAIN * *lp_state / sample.length_ratio);
+        let gain = 1.0 + sample.breathiness * ASPIRATION_GAIN * *lp_state / sample.length_ratio;
 
-        let out = self.radiate(u);
+        // The decimated flow only if a tract sounding takes the flow at the host rate.
+        let steps = &sample.steps;
+        let os = steps.flows().len();
+        let fading = self.tract_fade > 0.0;
+        let host = !takes_own_rate(self.tracts.peek(self.tract), os)
+            || (fading && !takes_own_rate(self.tracts.peek(self.previous_tract), os));
+        let flow =
+            Flow { steps, gain, host_m3_per_s: if host { self.source.finish(steps) } else { 0.0 } };
+        let out = self.radiate(&flow);
         if out.is_finite() {
             out
         } else {
@@ -618,13 +635,13 @@ impl Voice {
     /// a note's attack, while the *output* of the outgoing tract, ringing on, falls with
     /// the complementary weight.
     #[inline]
-    fn radiate(&mut self, u: f64) -> f64 {
+    fn radiate(&mut self, flow: &Flow<'_>) -> f64 {
         if self.tract_fade == 0.0 {
-            return self.tracts.get(self.tract).tick(u);
+            return flow.feed(self.tracts.get(self.tract), 1.0);
         }
         let incoming_share = envelope::smoothstep(1.0 - self.tract_fade);
-        let incoming = self.tracts.get(self.tract).tick(incoming_share * u);
-        let outgoing = self.tracts.get(self.previous_tract).tick(u);
+        let incoming = flow.feed(self.tracts.get(self.tract), incoming_share);
+        let outgoing = flow.feed(self.tracts.get(self.previous_tract), 1.0);
         self.tract_fade = (self.tract_fade - 1.0 / (TRACT_CROSSFADE_S * self.fs_hz)).max(0.0);
         incoming + (1.0 - incoming_share) * outgoing
     }
@@ -671,6 +688,43 @@ pub struct SourceSample {
     /// The length of glottis that carries the flow over the patch's (the level across the
     /// range).
     length_ratio: f64,
+}
+
+/// Whether `tract` takes the source's flow at the source's own rate, `os` times the host
+/// rate, instead of decimated: the tube when it runs at that rate (2× at 44.1 and 48 kHz,
+/// the default quality's rate there). Its decimator then removes the images of the
+/// source's oversampled flow as well as its own: one low-pass in the chain instead of
+/// two, 1.65 samples earlier and without the cost of the source's.
+#[inline]
+fn takes_own_rate(tract: &Tract, os: usize) -> bool {
+    tract.input_factor() == os
+}
+
+/// One sample of the source's flow with the aspiration on it, for the tracts.
+struct Flow<'a> {
+    steps: &'a Steps,
+    /// The aspiration's factor on the flow.
+    gain: f64,
+    /// The decimated flow, if a tract takes it (see [`takes_own_rate`]), m³/s.
+    host_m3_per_s: f64,
+}
+
+impl Flow<'_> {
+    /// Feeds `share` of the flow to `tract`, at the source's rate or decimated, and
+    /// returns its output, Pa.
+    #[inline]
+    fn feed(&self, tract: &mut Tract, share: f64) -> f64 {
+        let flows = self.steps.flows();
+        if takes_own_rate(tract, flows.len()) {
+            let mut u = [0.0; MAX_OVERSAMPLING];
+            for (u, f) in u.iter_mut().zip(flows) {
+                *u = share * (f * self.gain);
+            }
+            tract.tick_at_input_rate(&u[..flows.len()])
+        } else {
+            tract.tick(share * (self.host_m3_per_s * self.gain))
+        }
+    }
 }
 
 /// The slot for a tract kind, with tube `tube` for the tube.

@@ -95,6 +95,9 @@ const WAVE_SEED_M: f64 = 1e-4;
 /// [`MAX_AMPLITUDE_M`]): the oscillator has run away and is returned to rest, m.
 const DIVERGED_M: f64 = 0.01;
 
+/// The highest oversampling factor of [`Quality`].
+pub const MAX_OVERSAMPLING: usize = 8;
+
 /// Duration of the crossfade when the model changes, s.
 pub const MODEL_CROSSFADE_S: f64 = 0.02;
 
@@ -112,7 +115,8 @@ pub enum Drive {
 /// Oversampling and band-limited corners.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct Quality {
-    /// The source runs at this multiple of the output rate (1, 2, 4 or 8).
+    /// The source runs at this multiple of the output rate (1, 2, 4 or 8, at most
+    /// [`MAX_OVERSAMPLING`]).
     pub oversampling: usize,
     /// Correct each closure and reopening corner with a polyBLAMP.
     pub blamp: bool,
@@ -130,12 +134,15 @@ impl Quality {
 }
 
 impl Default for Quality {
-    /// 4× oversampling with polyBLAMP corners: the cheapest setting that keeps the energy
+    /// 2× oversampling with polyBLAMP corners: the cheapest setting that keeps the energy
     /// between the harmonics of an 880 Hz /ɑ/ through the tube at 44.1 kHz 60 dB below
-    /// the harmonics with both models (measured by `tests/voice.rs`: about −80 dB for
-    /// the seesaw and −70 dB for the surface-wave model, against −62 and −53 dB at 2×).
+    /// the harmonics with both models (measured by `tests/voice.rs`: −77.6 dB for the
+    /// seesaw and −63.0 dB for the surface-wave model, against −58.5 and −51.8 dB at 1×;
+    /// 4× measures −89.6 and −73.1 dB for twice the fold's cost). It is also the tube's
+    /// own rate at 44.1 and 48 kHz, so that there the tube takes the flow undecimated
+    /// (see `Voice::delay_samples`).
     fn default() -> Self {
-        Self { oversampling: 4, blamp: true }
+        Self { oversampling: 2, blamp: true }
     }
 }
 
@@ -322,8 +329,8 @@ pub struct Steps {
     os: usize,
     /// Steps still to take.
     left: usize,
-    /// The latest step's flow (the output without oversampling), m³/s.
-    u: f64,
+    /// Each step's flow, oldest first (the first `os`), m³/s.
+    flows: [f64; MAX_OVERSAMPLING],
     /// The fold ran away and was put to rest: the sample is 0.
     stopped: bool,
 }
@@ -332,6 +339,13 @@ impl Steps {
     /// The steps still to take.
     pub const fn left(&self) -> usize {
         self.left
+    }
+
+    /// The flow of each step taken, oldest first, m³/s: once the steps are done, the
+    /// sample's flow at the source's own rate, `os` times the output rate, before the
+    /// decimator (0 if the fold ran away). See [`VoiceSource::own_rate_delay_samples`].
+    pub fn flows(&self) -> &[f64] {
+        &self.flows[..self.os - self.left]
     }
 }
 
@@ -451,14 +465,28 @@ impl VoiceSource {
     /// `n/fs` to `(n + 1)/fs` with the controls of sample n, and returns its flow held back
     /// one (oversampled) step for the polyBLAMP, that of `(n + 1 − 1/os)/fs`, through the
     /// decimator, whose group delay at 0 Hz is `d` input samples: the flow of sample n is
-    /// that of `n/fs + ((1 + d)/os − 1)/fs`. 0 without oversampling, 1.1 samples at 2×
-    /// (d = 3.3), 1.2 at the default 4× (d = 7.8) and 1.15 at 8× (d = 16.2); the
+    /// that of `n/fs + ((1 + d)/os − 1)/fs`. 0 without oversampling, 1.15 samples at the
+    /// default 2× (d = 3.3), 1.2 at 4× (d = 7.8) and 1.15 at 8× (d = 16.2); the
     /// linear-phase decimator this replaced made it 23.2 at 4×.
     pub fn delay_samples(&self) -> f64 {
-        let os = self.settings.quality.oversampling.max(1);
+        let os = self.oversampling();
         let decimator =
             if os > 1 { self.decimators[decimator_index(os)].delay_samples() } else { 0.0 };
         (1.0 + decimator) / os as f64 - 1.0
+    }
+
+    /// The same for the flow at the source's own rate ([`Steps::flows`]), as a tract that
+    /// runs at that rate takes it ([`Tract::tick_at_input_rate`](crate::tract::Tract::
+    /// tick_at_input_rate): the last of a sample's steps at the sample's instant), output
+    /// samples: `1/os − 1`, −0.5 at 2×. The flow is early: the steps of sample n reach
+    /// `(n + 1)/fs`, and only the polyBLAMP's one step is held back.
+    pub fn own_rate_delay_samples(&self) -> f64 {
+        1.0 / self.oversampling() as f64 - 1.0
+    }
+
+    /// Steps per output sample.
+    pub fn oversampling(&self) -> usize {
+        self.settings.quality.oversampling.clamp(1, MAX_OVERSAMPLING)
     }
 
     /// Runs the fold at rest for a short while at `ps_pa` to learn its own pitch, then
@@ -544,7 +572,8 @@ impl VoiceSource {
     pub fn set_quality(&mut self, quality: Quality) {
         if quality != self.settings.quality {
             let os = quality.oversampling;
-            self.settings.quality = Quality { oversampling: os.clamp(1, 8), ..quality };
+            self.settings.quality =
+                Quality { oversampling: os.clamp(1, MAX_OVERSAMPLING), ..quality };
             self.decimators[decimator_index(os)].clear();
         }
     }
@@ -590,7 +619,7 @@ impl VoiceSource {
     /// processor busy where one alone waits on its divisions.
     #[inline]
     pub fn begin(&mut self, control: &SourceControl) -> Steps {
-        let os = self.settings.quality.oversampling.max(1);
+        let os = self.oversampling();
         let rate = (control.f0_hz / self.f_linear_hz * self.warp).clamp(0.0, 64.0);
         let h_s = rate / (self.fs_hz * os as f64);
         let ps = control.ps_pa.clamp(0.0, ParamId::Ps.spec().max);
@@ -598,7 +627,14 @@ impl VoiceSource {
         if self.fade > 0.0 {
             let _ = self.fading.glottis.set_param(ParamId::Ps, ps);
         }
-        Steps { h_s, target_m: control.swing_m, os, left: os, u: 0.0, stopped: false }
+        Steps {
+            h_s,
+            target_m: control.swing_m,
+            os,
+            left: os,
+            flows: [0.0; MAX_OVERSAMPLING],
+            stopped: false,
+        }
     }
 
     /// One oversampled step of the sample `steps` was begun for; nothing once its steps
@@ -637,7 +673,7 @@ impl VoiceSource {
             // Not reached with parameters in their ranges; should a fold ever run away,
             // it goes back to rest instead of staying lost, and the sample is 0.
             self.rest();
-            *steps = Steps { left: 0, u: 0.0, stopped: true, ..*steps };
+            *steps = Steps { left: 0, flows: [0.0; MAX_OVERSAMPLING], stopped: true, ..*steps };
             return;
         }
         self.fold.glottis.flush_tiny();
@@ -647,7 +683,7 @@ impl VoiceSource {
             let swing_m = self.tracker.restart(x1);
             self.regulate(swing_m, STALL_PERIODS / self.f_linear_hz, steps.target_m);
         }
-        steps.u = sub;
+        steps.flows[os - 1 - steps.left] = sub;
         if os > 1 {
             self.decimators[decimator_index(os)].push(sub);
         }
@@ -661,7 +697,7 @@ impl VoiceSource {
         } else if steps.os > 1 {
             self.decimators[decimator_index(steps.os)].output()
         } else {
-            steps.u
+            steps.flows[0]
         }
     }
 
