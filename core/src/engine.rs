@@ -558,7 +558,7 @@ impl SampleControls {
 
 /// `dB` as a linear gain.
 fn db_to_gain(db: f64) -> f64 {
-    (db / 20.0 * core::f64::consts::LN_10).exp()
+    crate::dsp::fastmath::exp(db / 20.0 * core::f64::consts::LN_10)
 }
 
 /// The patch with every value that is out of range or not finite replaced by the one in

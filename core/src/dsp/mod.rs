@@ -1,6 +1,7 @@
 //! Small signal-processing parts shared by the source, the tracts and the voice.
 
 mod decimate;
+pub mod fastmath;
 mod noise;
 mod smooth;
 

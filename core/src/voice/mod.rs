@@ -12,7 +12,7 @@ pub use source::{
     Drive, MAX_OVERSAMPLING, Quality, SourceControl, SourceSettings, Steps, VoiceSource,
 };
 
-use crate::dsp::{Noise, OnePole};
+use crate::dsp::{Noise, OnePole, fastmath};
 use crate::glottis::{ConfigError, GlottisParams, ParamId};
 use crate::tract::{Tract, TractError, TractKind, TractParams};
 use crate::vowel::Vowel;
@@ -531,10 +531,10 @@ impl Voice {
         };
         self.vibrato_phase = (self.vibrato_phase + patch.vibrato_rate_hz * dt).fract();
         let vibrato_cents = (patch.vibrato_depth_cents * vibrato_in + controls.mod_depth_cents)
-            * (TAU * self.vibrato_phase).sin();
+            * fastmath::sin_turns(self.vibrato_phase);
         let (jitter, shimmer) = self.perturb(base_hz, patch, dt);
         let f0_hz = base_hz
-            * ((controls.bend_semitones * 100.0 + vibrato_cents) / 1200.0).exp2()
+            * fastmath::exp2((controls.bend_semitones * 100.0 + vibrato_cents) / 1200.0)
             * (1.0 + jitter);
 
         // Pressure: the note's, shaped by the envelope (U ∝ √Ps, so Ps ∝ level² makes
@@ -657,7 +657,7 @@ impl Voice {
         }
         let jitter = p.jitter.next(p.jitter_target);
         let shimmer_db = p.shimmer.next(p.shimmer_target);
-        (jitter, (shimmer_db / 20.0 * core::f64::consts::LN_10).exp())
+        (jitter, fastmath::exp(shimmer_db / 20.0 * core::f64::consts::LN_10))
     }
 }
 
