@@ -753,6 +753,46 @@ fn a_vowel_and_length_moved_while_silent_are_what_the_next_note_sings() {
     assert!(off(&before) > 0.3, "the two patches sound alike: the test sees nothing");
 }
 
+/// A vowel moved while another tract sounds (only the tracts sounding follow a moving
+/// morph; the others take it when they next sound) is what a switch to that tract sings:
+/// a note sung through the formant filter while the morph goes to /i/, then switched to
+/// the tube, sounds like the same note sung through the tube at /i/ from the start, and
+/// far from the tube at /ɑ/.
+#[test]
+fn a_vowel_moved_while_another_tract_sounds_is_what_a_switch_to_it_sings() {
+    let fs = 48_000.0;
+    let old = Patch { tract: TractKind::Formant, ..Patch::plain() };
+    let moved = Patch { vowel_b: Vowel::Iy, morph: 1.0, ..old };
+    let switched = Patch { tract: TractKind::Tube, ..moved };
+    let mut e = engine(old, fs);
+    note_on(&mut e, 57);
+    render(&mut e, 0.2);
+    e.set_patch(&moved);
+    render(&mut e, 0.2);
+    e.set_patch(&switched);
+    let tail = |x: Vec<f64>| x[x.len() - (0.2 * fs) as usize..].to_vec();
+    let got = tail(render(&mut e, 0.5));
+    let sing = |p: Patch| {
+        let mut e = engine(p, fs);
+        note_on(&mut e, 57);
+        tail(render(&mut e, 0.9))
+    };
+    let want = sing(switched);
+    let before = sing(Patch { tract: TractKind::Tube, ..old });
+    let off = |x: &[f64]| {
+        let d: Vec<f64> = x.iter().zip(&want).map(|(a, b)| a - b).collect();
+        rms(&d) / rms(&want)
+    };
+    println!(
+        "tube after a morph moved on the formant filter: RMS difference {:.2e} of the tube \
+         at the new vowel; the tube at the old vowel's {:.2e}",
+        off(&got),
+        off(&before)
+    );
+    assert!(off(&got) < 1e-3, "the tube switched to sings another vowel");
+    assert!(off(&before) > 0.3, "the two vowels sound alike: the test sees nothing");
+}
+
 /// `Engine::process` interleaves the source steps of several voices; each voice's sample
 /// must still be the one `Engine::tick` computes alone, bit for bit: a chord of eleven
 /// voices (three groups of interleaved voices, the last one short), released at different

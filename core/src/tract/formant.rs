@@ -219,6 +219,13 @@ impl FormantFilter {
         self.gliding = true;
     }
 
+    /// Moves the mix between the two vowels of the last [`set_morph`](Self::set_morph),
+    /// 0 = the first, 1 = the second.
+    pub fn set_morph_position(&mut self, x: f64) {
+        let [a, b] = self.morph_ends;
+        self.set_morph(&a, &b, x);
+    }
+
     /// Silence inside; the formants jump to their targets.
     pub fn reset(&mut self) {
         self.resonators.iter_mut().for_each(|r| {

@@ -286,6 +286,17 @@ impl Tract {
         }
     }
 
+    /// Moves the mix between the two vowels of the last [`set_morph`](Self::set_morph),
+    /// clamped to 0–1: the same as `set_morph` with those vowels, without looking them up
+    /// and comparing their shapes.
+    pub fn set_morph_position(&mut self, x: f64) {
+        match self {
+            Self::Tube(t) => t.set_morph_position(x),
+            Self::Formant(f) => f.set_morph_position(x),
+            Self::None(_) => {}
+        }
+    }
+
     /// Sets the tube's length, cm (the formant filter and the bypass have none: their
     /// formants are Peterson & Barney's men, and the length is only checked).
     pub fn set_tract_length_cm(&mut self, cm: f64) -> Result<(), TractError> {

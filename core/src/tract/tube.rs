@@ -189,7 +189,7 @@ impl Tube {
             lip_area: 0.0,
             lip_target: 0.0,
             gliding: false,
-            beta: smoothing_coefficient(SMOOTHING_TIME_S, rate_hz),
+            beta: smoothing_coefficient(SMOOTHING_TIME_S, fs_hz),
             loss_gain: (-core::f64::consts::PI * params.loss_bandwidth_hz / rate_hz).exp(),
             inject: 0.0,
             inv_sqrt_z_last: 1.0,
@@ -291,11 +291,12 @@ impl Tube {
         b: &AreaFunction,
         x: f64,
     ) -> Result<(), TractError> {
-        check_shape(a)?;
-        check_shape(b)?;
         // A voice sets the morph on every sample while it moves, with the same two shapes:
-        // only a new shape costs the logarithms of `lay_sections`.
+        // only a new shape is checked and costs the logarithms of `lay_sections` (the
+        // shapes in use were checked when they were set).
         if a.areas_m2 != self.shape_a || b.areas_m2 != self.shape_b {
+            check_shape(a)?;
+            check_shape(b)?;
             self.shape_a.clear();
             self.shape_a.extend_from_slice(&a.areas_m2);
             self.shape_b.clear();
@@ -340,6 +341,7 @@ impl Tube {
     #[inline]
     pub fn tick(&mut self, u_m3_per_s: f64) -> f64 {
         let u = if u_m3_per_s.is_finite() { u_m3_per_s } else { 0.0 };
+        self.follow_shape();
         let mut out = 0.0;
         let step = 1.0 / self.factor as f64;
         for m in 1..=self.factor {
@@ -363,6 +365,7 @@ impl Tube {
     /// source's decimator and its delay (1.65 host samples at 2×).
     #[inline]
     pub fn tick_at_internal_rate(&mut self, u_m3_per_s: &[f64]) -> f64 {
+        self.follow_shape();
         let mut out = 0.0;
         let mut u = self.u_prev;
         for m in 0..self.factor {
@@ -373,6 +376,17 @@ impl Tube {
         }
         self.u_prev = u;
         self.host_output(out)
+    }
+
+    /// Moves a gliding shape one host sample towards its target. The shape moves at the
+    /// host rate, as every control does, and the waves at the internal rate: a glide
+    /// recomputes the junctions (a division and a square root each) once per host sample,
+    /// not once per internal step.
+    #[inline]
+    fn follow_shape(&mut self) {
+        if self.gliding {
+            self.glide();
+        }
     }
 
     /// One internal step whose output goes into the decimator, if there is one.
@@ -398,9 +412,6 @@ impl Tube {
     /// One step at the internal rate.
     #[inline]
     fn step(&mut self, u: f64) -> f64 {
-        if self.gliding {
-            self.glide();
-        }
         let n = self.n;
         let g = self.loss_gain;
         let rg = self.params.glottal_reflection;
@@ -491,7 +502,7 @@ impl Tube {
         self.update_coefficients();
     }
 
-    /// Moves the areas one step towards their targets.
+    /// Moves the areas one host sample towards their targets.
     fn glide(&mut self) {
         let n = self.n;
         let b = self.beta;

@@ -109,6 +109,25 @@ struct Tracts {
     none: Tract,
     /// Length of each tube, cm.
     tube_length_cm: [f64; 2],
+    /// The vowel morph last asked for, `(a, b, x)`.
+    morph: (Vowel, Vowel, f64),
+    /// Whether each tube and the formant filter (by [`morph_index`]) is yet to be given
+    /// `morph`: only the tracts sounding follow it as it moves, the others take it when
+    /// they next sound (a moving morph would otherwise cost the formant filter six
+    /// exponentials per sample while a tube sounds).
+    morph_behind: [bool; 3],
+    /// The two vowels each of them was last given: while they stay, a moving morph only
+    /// moves the mix.
+    vowels_given: [(Vowel, Vowel); 3],
+}
+
+/// Index of a tract that has a shape into [`Tracts::morph_behind`].
+const fn morph_index(slot: Slot) -> Option<usize> {
+    match slot {
+        Slot::Tube(i) => Some(i),
+        Slot::Formant => Some(2),
+        Slot::None => None,
+    }
 }
 
 impl Tracts {
@@ -121,6 +140,9 @@ impl Tracts {
             formant: Tract::new(TractKind::Formant, fs_hz, vowel, &params)?,
             none: Tract::new(TractKind::None, fs_hz, vowel, &params)?,
             tube_length_cm: [length_cm; 2],
+            morph: (vowel, vowel, 0.0),
+            morph_behind: [false; 3],
+            vowels_given: [(vowel, vowel); 3],
         })
     }
 
@@ -146,9 +168,26 @@ impl Tracts {
         }
     }
 
+    /// Notes the morph for every tract; [`catch_up_morph`](Self::catch_up_morph) gives
+    /// it to one.
     fn set_morph(&mut self, a: Vowel, b: Vowel, x: f64) {
-        self.tubes.iter_mut().for_each(|t| t.set_morph(a, b, x));
-        self.formant.set_morph(a, b, x);
+        self.morph = (a, b, x);
+        self.morph_behind = [true; 3];
+    }
+
+    /// Gives the tract in `slot` the morph last asked for, if it does not have it yet (it
+    /// glides there from the shape it had).
+    fn catch_up_morph(&mut self, slot: Slot) {
+        if let Some(i) = morph_index(slot)
+            && core::mem::replace(&mut self.morph_behind[i], false)
+        {
+            let (a, b, x) = self.morph;
+            if core::mem::replace(&mut self.vowels_given[i], (a, b)) == (a, b) {
+                self.get(slot).set_morph_position(x);
+            } else {
+                self.get(slot).set_morph(a, b, x);
+            }
+        }
     }
 
     fn set_tube_length_cm(&mut self, i: usize, cm: f64) {
@@ -200,8 +239,6 @@ pub struct Voice {
     /// a tube. Laying a tube costs a logarithm per section, and a length automated on
     /// every sample would otherwise cost that for every voice built, sounding or not.
     length_pending: bool,
-    /// The vowels and morph position set while the voice slept, applied when it wakes.
-    pending_morph: Option<(Vowel, Vowel, f64)>,
     envelope: Envelope,
     noise: Noise,
     perturbation: Perturbation,
@@ -248,6 +285,7 @@ impl Voice {
         let source = VoiceSource::new(patch.source(), fs_hz)?;
         let mut tracts = Tracts::new(fs_hz, patch.vowel_a, patch.tract_length_cm)?;
         tracts.set_morph(patch.vowel_a, patch.vowel_b, patch.morph);
+        tracts.catch_up_morph(slot_of(patch.tract, 0));
         let period_s = 0.01;
         Ok(Self {
             fs_hz,
@@ -258,7 +296,6 @@ impl Voice {
             tube_index: 0,
             length_target_cm: patch.tract_length_cm,
             length_pending: false,
-            pending_morph: None,
             tract_fade: 0.0,
             envelope: Envelope::new(patch.attack_s, patch.release_s, fs_hz),
             noise: Noise::new(seed),
@@ -403,16 +440,15 @@ impl Voice {
         self.pitch = OnePole::new(self.pitch.value(), patch.glide_s, self.fs_hz);
     }
 
-    /// Sets the vowel morph on both tracts (they glide to it). A sleeping voice keeps it
-    /// for its next note.
+    /// Sets the vowel morph: the tracts sounding glide to it, the others and those of a
+    /// sleeping voice take it when they next sound.
     pub fn set_morph(&mut self, a: Vowel, b: Vowel, x: f64) {
-        if self.is_asleep() {
-            self.pending_morph = Some((a, b, x));
-        } else {
-            // Newer than any kept while asleep (a sleeping voice wakes, for a moment, to
-            // crossfade to another kind of tract).
-            self.pending_morph = None;
-            self.tracts.set_morph(a, b, x);
+        self.tracts.set_morph(a, b, x);
+        if !self.is_asleep() {
+            self.tracts.catch_up_morph(self.tract);
+            if self.tract_fade > 0.0 {
+                self.tracts.catch_up_morph(self.previous_tract);
+            }
         }
     }
 
@@ -430,9 +466,7 @@ impl Voice {
 
     /// Applies the tract moves kept while the voice slept or sounded another tract.
     fn catch_up_tracts(&mut self) {
-        if let Some((a, b, x)) = self.pending_morph.take() {
-            self.tracts.set_morph(a, b, x);
-        }
+        self.tracts.catch_up_morph(self.tract);
         self.catch_up_length();
     }
 
@@ -618,6 +652,7 @@ impl Voice {
         if matches!(slot, Slot::Tube(_)) {
             self.catch_up_length();
         }
+        self.tracts.catch_up_morph(slot);
         if slot != self.previous_tract || self.tract_fade == 0.0 {
             self.tracts.get(slot).reset();
         }
