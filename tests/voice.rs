@@ -739,18 +739,23 @@ fn a_vowel_and_length_moved_while_silent_are_what_the_next_note_sings() {
     let want = sing(&mut engine(new, fs));
     let before = sing(&mut engine(old, fs));
     // The tracts follow a smoothed morph and length to within 1e−6 of their targets.
+    assert_sings_like("note after a silent vowel and length move", &got, &want, &before, 1e-4);
+}
+
+/// Asserts that `got` differs from `want` by less than `within` of its RMS, and that
+/// `other`, a different vowel, differs by more than 0.3 (else the comparison would see
+/// nothing); prints both differences.
+fn assert_sings_like(what: &str, got: &[f64], want: &[f64], other: &[f64], within: f64) {
     let off = |x: &[f64]| {
-        let d: Vec<f64> = x.iter().zip(&want).map(|(a, b)| a - b).collect();
-        rms(&d) / rms(&want)
+        let d: Vec<f64> = x.iter().zip(want).map(|(a, b)| a - b).collect();
+        rms(&d) / rms(want)
     };
+    let (got, other) = (off(got), off(other));
     println!(
-        "note after a silent vowel and length move: RMS difference {:.2e} of the new \
-         patch's note; the old patch's {:.2e}",
-        off(&got),
-        off(&before)
+        "{what}: RMS difference {got:.2e} of the expected note; the other vowel's {other:.2e}"
     );
-    assert!(off(&got) < 1e-4, "the woken voice sings another vowel");
-    assert!(off(&before) > 0.3, "the two patches sound alike: the test sees nothing");
+    assert!(got < within, "{what}: sings another vowel ({got:.2e})");
+    assert!(other > 0.3, "{what}: the two vowels sound alike, the test sees nothing");
 }
 
 /// A vowel moved while another tract sounds (only the tracts sounding follow a moving
@@ -779,18 +784,7 @@ fn a_vowel_moved_while_another_tract_sounds_is_what_a_switch_to_it_sings() {
     };
     let want = sing(switched);
     let before = sing(Patch { tract: TractKind::Tube, ..old });
-    let off = |x: &[f64]| {
-        let d: Vec<f64> = x.iter().zip(&want).map(|(a, b)| a - b).collect();
-        rms(&d) / rms(&want)
-    };
-    println!(
-        "tube after a morph moved on the formant filter: RMS difference {:.2e} of the tube \
-         at the new vowel; the tube at the old vowel's {:.2e}",
-        off(&got),
-        off(&before)
-    );
-    assert!(off(&got) < 1e-3, "the tube switched to sings another vowel");
-    assert!(off(&before) > 0.3, "the two vowels sound alike: the test sees nothing");
+    assert_sings_like("tube after a morph moved on the formant filter", &got, &want, &before, 1e-3);
 }
 
 /// `Engine::process` interleaves the source steps of several voices; each voice's sample
