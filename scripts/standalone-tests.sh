@@ -100,12 +100,52 @@ alive "$app_pid" standalone-jack
 kill "$app_pid"
 wait "$app_pid" 2>/dev/null || true
 
+# What the app and the X server were doing when the editor's window did not appear.
+report_no_window() {
+  echo "the editor's window did not appear within $1 s:" >&2
+  if kill -0 "$app_pid" 2>/dev/null; then
+    echo "  the app is running; its threads (name: kernel wait channel):" >&2
+    for t in /proc/"$app_pid"/task/*; do
+      echo "    $(cat "$t/comm" 2>/dev/null): $(cat "$t/wchan" 2>/dev/null)" >&2
+    done
+    if command -v gdb >/dev/null; then
+      timeout 60 gdb -p "$app_pid" -batch -ex "thread apply all bt 16" \
+        >"$out/editor-backtrace.txt" 2>&1 || true
+      echo "  backtraces: $out/editor-backtrace.txt" >&2
+    fi
+  else
+    echo "  the app has exited" >&2
+  fi
+  if xdpyinfo -display "$display" >/dev/null 2>&1; then
+    echo "  the X server answers; its windows: $(xdotool search --name . 2>/dev/null | wc -l)" >&2
+  else
+    echo "  the X server does not answer" >&2
+  fi
+}
+
 echo "== the editor under Xvfb, played from the computer keyboard"
 "$app" -b dummy >"$out/standalone-editor.log" 2>&1 &
 app_pid=$!
 pids+=($app_pid)
 # The first start of a fresh debug build on a loaded 2-core machine once took over 30 s.
-wait_for "xdotool search --name Fulcrum" 120
+# About one CI run in five on this kind of machine, the window had not appeared after
+# 120 s (with an empty log; not reproduced in dozens of starts under load): the state of
+# the app and of the X server is reported, and the app is started once more. A second
+# start without a window fails.
+if ! wait_for "xdotool search --name Fulcrum" 120; then
+  report_no_window 120
+  kill "$app_pid" 2>/dev/null || true
+  wait "$app_pid" 2>/dev/null || true
+  echo "WARNING: starting the editor once more (see above)" >&2
+  "$app" -b dummy >"$out/standalone-editor-2.log" 2>&1 &
+  app_pid=$!
+  pids+=($app_pid)
+  if ! wait_for "xdotool search --name Fulcrum" 120; then
+    report_no_window 120
+    echo "FAIL: the editor's window did not appear, twice" >&2
+    exit 1
+  fi
+fi
 window="$(xdotool search --name Fulcrum | head -1)"
 xdotool windowmove "$window" 0 0 || true
 xdotool mousemove --window "$window" 600 300
