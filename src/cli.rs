@@ -3,13 +3,17 @@
 use std::path::PathBuf;
 
 use clap::{Parser, Subcommand};
-use fulcrum_core::glottis::{DEFAULT_X1_START_M, ParamId};
-use fulcrum_core::preset;
-use fulcrum_core::tract::{TRACT_LENGTH_RANGE_CM, TractKind};
+use fulcrum::midi::{self, TimedEvent};
+use fulcrum_core::engine::Event;
+use fulcrum_core::glottis::DEFAULT_X1_START_M;
+use fulcrum_core::offline::preset;
+use fulcrum_core::params::{self, Param};
+use fulcrum_core::tract::TractKind;
 use fulcrum_core::voice::Patch;
 use fulcrum_core::vowel::{self, Vowel};
 use fulcrum_core::{GlottisParams, Model};
 
+use crate::request::RenderRequest;
 use crate::{bench_plot, demo, figures, render};
 
 /// Fulcrum: a vocal synthesizer whose sound comes from a seesaw one-mass model of the
@@ -36,6 +40,9 @@ enum Command {
     Vowels,
     /// List the factory presets.
     Presets,
+    /// Print the table of every parameter (keys, ranges, defaults) as Markdown: the
+    /// README's table.
+    Params,
     /// Render the built-in demo into a directory and list what was made.
     Demo {
         /// Output directory (created if missing).
@@ -74,10 +81,15 @@ pub struct RenderArgs {
     /// Length of the render, s (with --note: how long the note is held).
     #[arg(long, value_name = "S", default_value_t = 1.0, allow_negative_numbers = true)]
     pub duration: f64,
-    /// A parameter in SI units, NAME one of m b k l rho ps x01 x02 x0 r kt sm tau, or
-    /// tract_length_cm (repeatable). Defaults: the paper's Fig. 3 case for the bare
-    /// model, the instrument's voice with --note or --midi.
-    #[arg(long = "param", value_name = "NAME=VALUE", value_parser = parse_setting)]
+    /// A parameter, in the units its key names or SI units, a choice by its id
+    /// (repeatable; `fulcrum params` lists them). Defaults: the paper's Fig. 3 case for the
+    /// bare model's fold, the instrument's voice otherwise.
+    #[arg(
+        long = "param",
+        value_name = "KEY=VALUE",
+        value_parser = parse_setting,
+        long_help = param_help()
+    )]
     pub params: Vec<Setting>,
     /// Initial entry displacement X1 of the bare model, m (initial velocity 0) [default:
     /// 0.001].
@@ -113,35 +125,25 @@ pub struct RenderArgs {
     pub wav: Option<PathBuf>,
 }
 
-/// One `--param NAME=VALUE`.
+/// One `--param KEY=VALUE`: a parameter of the table and its value, checked.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Setting {
-    /// A glottis parameter, SI units.
-    Glottis(ParamId, f64),
-    /// The tube's length, cm.
-    TractLengthCm(f64),
+pub struct Setting(pub Param, pub f64);
+
+/// The long help of `--param`: every key with what it takes.
+fn param_help() -> String {
+    let mut help = String::from(
+        "A parameter as KEY=VALUE, in the units its key names or SI units, a choice by its \
+         id (repeatable). Defaults: the paper's Fig. 3 case for the bare model's fold, the \
+         instrument's voice otherwise. Keys:",
+    );
+    for p in Param::ALL {
+        let info = p.info();
+        help.push_str(&format!("\n  {:<22} {}", info.key, info.domain()));
+    }
+    help
 }
 
 impl RenderArgs {
-    /// `base` with every glottis `--param` applied, checked against their ranges.
-    pub fn glottis_params(&self, base: GlottisParams) -> Result<GlottisParams, String> {
-        let mut p = base;
-        for setting in &self.params {
-            if let Setting::Glottis(id, value) = *setting {
-                p.set(id, value).map_err(|e| e.to_string())?;
-            }
-        }
-        Ok(p)
-    }
-
-    /// The tube length asked for, cm, if any.
-    pub fn tract_length_cm(&self) -> Option<f64> {
-        self.params.iter().rev().find_map(|s| match *s {
-            Setting::TractLengthCm(cm) => Some(cm),
-            Setting::Glottis(..) => None,
-        })
-    }
-
     /// The bare model's start, m.
     pub fn x1_start_m(&self) -> f64 {
         self.x1_start.unwrap_or(DEFAULT_X1_START_M)
@@ -164,11 +166,44 @@ impl RenderArgs {
             p.vowel_a = vowel;
             p.morph = 0.0;
         }
-        p.glottis = self.glottis_params(p.glottis)?;
-        if let Some(cm) = self.tract_length_cm() {
-            p.tract_length_cm = cm;
+        for &Setting(param, value) in &self.params {
+            p.set(param, value).map_err(|e| e.to_string())?;
         }
         Ok(p)
+    }
+
+    /// What these arguments ask to render: reads the MIDI file, if any, and checks
+    /// everything that can be checked before any file is created.
+    pub fn request(&self) -> Result<RenderRequest, String> {
+        let events = match (&self.midi, self.note) {
+            (Some(path), _) => {
+                let bytes = std::fs::read(path)
+                    .map_err(|e| format!("cannot read `{}`: {e}", path.display()))?;
+                Some(midi::read_events(&bytes).map_err(|e| format!("`{}`: {e}", path.display()))?)
+            }
+            (None, Some(key)) => {
+                let velocity = f64::from(self.velocity) / 127.0;
+                Some(vec![
+                    TimedEvent { time_s: 0.0, event: Event::NoteOn { key, velocity } },
+                    TimedEvent { time_s: self.duration.max(0.0), event: Event::NoteOff { key } },
+                ])
+            }
+            (None, None) => None,
+        };
+        // The bare model starts from the paper's Fig. 3 case, the engine from the voice.
+        let patch = match events {
+            Some(_) => self.patch(Patch::default())?,
+            None => self.patch(Patch { glottis: GlottisParams::fig3(), ..Patch::default() })?,
+        };
+        Ok(RenderRequest {
+            patch,
+            fs_hz: self.fs,
+            duration_s: self.duration,
+            events,
+            x1_start_m: self.x1_start_m(),
+            trace: self.trace.clone(),
+            wav: self.wav.clone(),
+        })
     }
 }
 
@@ -207,31 +242,16 @@ fn parse_model(s: &str) -> Result<Model, String> {
 }
 
 fn parse_setting(s: &str) -> Result<Setting, String> {
-    let (name, value) =
-        s.split_once('=').ok_or_else(|| format!("`{s}` is not of the form NAME=VALUE"))?;
-    let number = || -> Result<f64, String> {
-        value.parse().map_err(|_| format!("value `{value}` of `{name}` is not a number"))
-    };
-    if name == "tract_length_cm" {
-        let cm = number()?;
-        let (lo, hi) = TRACT_LENGTH_RANGE_CM;
-        if !cm.is_finite() {
-            return Err("parameter `tract_length_cm` must be a finite number".to_owned());
-        }
-        if !(lo..=hi).contains(&cm) {
-            return Err(format!(
-                "parameter `tract_length_cm` = {cm} is outside its range [{lo}, {hi}]"
-            ));
-        }
-        return Ok(Setting::TractLengthCm(cm));
-    }
-    let id = ParamId::from_name(name).ok_or_else(|| {
-        let names: Vec<&str> = ParamId::ALL.iter().map(|id| id.spec().name).collect();
-        format!("unknown parameter `{name}` (expected one of {} tract_length_cm)", names.join(" "))
+    let (key, value) =
+        s.split_once('=').ok_or_else(|| format!("`{s}` is not of the form KEY=VALUE"))?;
+    let param = Param::from_key(key).ok_or_else(|| {
+        let keys: Vec<&str> = Param::ALL.iter().map(|p| p.info().key).collect();
+        format!("unknown parameter `{key}` (expected one of {})", keys.join(" "))
     })?;
-    let value = number()?;
-    id.spec().check(value).map_err(|e| e.to_string())?;
-    Ok(Setting::Glottis(id, value))
+    let value = param.info().parse(value).map_err(|e| {
+        if e.starts_with("parameter") { e } else { format!("parameter `{key}`: {e}") }
+    })?;
+    Ok(Setting(param, value))
 }
 
 /// clap's message for an argument error, on one line and without its `error:` prefix.
@@ -244,7 +264,9 @@ pub fn one_line(e: &clap::Error) -> String {
 /// Runs a parsed command line; `Err` is the one-line message to print.
 pub fn run(cli: Cli) -> Result<(), String> {
     match cli.command {
-        Command::Render(args) => render::run(&args).map(|summary| println!("{summary}")),
+        Command::Render(args) => {
+            render::render(&args.request()?).map(|summary| println!("{summary}"))
+        }
         Command::Figures { out } => {
             let files = figures::write_figures(&out).map_err(|e| e.to_string())?;
             files.iter().for_each(|f| println!("{}", f.display()));
@@ -255,6 +277,10 @@ pub fn run(cli: Cli) -> Result<(), String> {
             for f in preset::factory() {
                 println!("{:<8} {}", f.id, f.preset.name);
             }
+            Ok(())
+        }
+        Command::Params => {
+            print!("{}", params::markdown_table());
             Ok(())
         }
         Command::Demo { out } => demo::run(&out),

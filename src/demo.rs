@@ -4,11 +4,10 @@
 
 use std::path::Path;
 
-use fulcrum_core::Model;
-use fulcrum_core::tract::TractKind;
-use fulcrum_core::vowel::Vowel;
+use fulcrum_core::glottis::{DEFAULT_X1_START_M, GlottisParams};
+use fulcrum_core::voice::Patch;
 
-use crate::cli::RenderArgs;
+use crate::request::RenderRequest;
 use crate::{figures, render};
 use fulcrum::midi;
 
@@ -18,34 +17,34 @@ const PHRASE: &[u8] = include_bytes!("../assets/demo/phrase.mid");
 /// Length of the Fig. 3 render, s.
 const FIG3_DURATION_S: f64 = 2.0;
 
-fn args(wav: &Path) -> RenderArgs {
-    RenderArgs {
-        model: Some(Model::Seesaw),
-        preset: None,
-        fs: 48_000.0,
-        duration: FIG3_DURATION_S,
-        params: Vec::new(),
-        x1_start: None,
-        tract: Some(TractKind::Tube),
-        vowel: Some(Vowel::Aa),
-        note: None,
-        velocity: 100,
-        midi: None,
-        trace: None,
-        wav: Some(wav.to_path_buf()),
-    }
-}
+/// Sample rate of the demo's renders, Hz.
+const FS_HZ: f64 = 48_000.0;
 
 /// Renders the demo into `out` and prints each file made.
 pub fn run(out: &Path) -> Result<(), String> {
     std::fs::create_dir_all(out)
         .map_err(|e| format!("cannot create directory `{}`: {e}", out.display()))?;
-    let events = midi::read_events(PHRASE)?;
-    println!("{}", render::render(&args(&out.join("phrase.wav")), Some(&events))?);
+    let phrase = RenderRequest {
+        patch: Patch::default(),
+        fs_hz: FS_HZ,
+        duration_s: 0.0,
+        events: Some(midi::read_events(PHRASE)?),
+        x1_start_m: DEFAULT_X1_START_M,
+        trace: None,
+        wav: Some(out.join("phrase.wav")),
+    };
+    println!("{}", render::render(&phrase)?);
 
-    let mut fig3 = args(&out.join("fig3-aa.wav"));
-    fig3.trace = Some(out.join("fig3-trace.csv"));
-    println!("{}", render::render(&fig3, None)?);
+    // The paper's Fig. 3 case, through the tube as /ɑ/ (the default patch's tract).
+    let fig3 = RenderRequest {
+        patch: Patch { glottis: GlottisParams::fig3(), ..Patch::default() },
+        duration_s: FIG3_DURATION_S,
+        events: None,
+        trace: Some(out.join("fig3-trace.csv")),
+        wav: Some(out.join("fig3-aa.wav")),
+        ..phrase
+    };
+    println!("{}", render::render(&fig3)?);
 
     for file in figures::write_figures(&out.join("figures")).map_err(|e| e.to_string())? {
         println!("wrote {}", file.display());

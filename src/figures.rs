@@ -1,5 +1,5 @@
 //! The paper's figures: Figs. 3–6 as PNGs and their measures as a Markdown table, from the
-//! cases of [`fulcrum_core::paper`] at the paper's sample rate; and the vowels: the spectra
+//! cases of [`fulcrum_core::offline::paper`] at the paper's sample rate; and the vowels: the spectra
 //! of the ten vowels sung through both tracts with their formants, and a table of them.
 
 pub(crate) mod plot;
@@ -11,10 +11,10 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use fulcrum_core::GlottalSample;
-use fulcrum_core::analysis::{CycleMetrics, cycle_metrics};
 use fulcrum_core::glottis::{ConfigError, DEFAULT_KT, DEFAULT_SM_M2};
-use fulcrum_core::paper::{self, FIG4_R, FIG5_X0_M, PAPER_FS_HZ, WAVE_SETTLE_S};
-use fulcrum_core::simulate::Run;
+use fulcrum_core::offline::analysis::{CycleMetrics, cycle_metrics};
+use fulcrum_core::offline::paper::{self, FIG4_R, FIG5_X0_M, PAPER_FS_HZ, WAVE_SETTLE_S};
+use fulcrum_core::offline::simulate::Run;
 use fulcrum_core::voice::VoiceError;
 
 use crate::atomic;

@@ -9,6 +9,7 @@ mod cli;
 mod demo;
 mod figures;
 mod render;
+mod request;
 
 use std::process::ExitCode;
 

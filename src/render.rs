@@ -1,20 +1,20 @@
-//! `fulcrum render`: runs the bare glottis model or the playable engine sample by sample
-//! and streams the result to a CSV trace and a WAV, so renders of any length use constant
-//! memory.
+//! `fulcrum render`: runs the bare glottis model sample by sample, or the playable
+//! engine in blocks between its events, and streams the result to a CSV trace and a WAV,
+//! so renders of any length use constant memory.
 
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
-use fulcrum_core::engine::{Engine, Event};
-use fulcrum_core::simulate::Run;
+use fulcrum_core::engine::Engine;
+use fulcrum_core::offline::simulate::Run;
 use fulcrum_core::tract::{Tract, TractParams};
 use fulcrum_core::voice::{OUTPUT_FULL_SCALE_PA, Patch};
-use fulcrum_core::{GlottalSample, Glottis, GlottisParams};
+use fulcrum_core::{GlottalSample, Glottis};
 
 use crate::atomic::AtomicFile;
-use crate::cli::RenderArgs;
-use fulcrum::midi::{self, TimedEvent};
+use crate::request::RenderRequest;
+use fulcrum::midi::TimedEvent;
 
 /// Header of the `--trace` CSV; columns in SI units (s, m, m, m², m², m³/s, m³/s²).
 pub const TRACE_HEADER: &str = "t,x1,x2,a1,a2,u,dudt";
@@ -28,6 +28,9 @@ const TAIL_QUIET_S: f64 = 0.1;
 
 /// Longest tail after the last event, beyond the release time, s.
 const TAIL_MAX_S: f64 = 5.0;
+
+/// Longest block the engine renders in one call, samples.
+const BLOCK: usize = 4096;
 
 fn cannot_write(path: &Path, e: impl std::fmt::Display) -> String {
     format!("cannot write `{}`: {e}", path.display())
@@ -86,9 +89,11 @@ impl Outputs {
         Ok(())
     }
 
-    fn audio(&mut self, sample: f64) -> Result<(), String> {
+    fn audio(&mut self, samples: &[f32]) -> Result<(), String> {
         if let Some((_, w, path)) = &mut self.wav {
-            w.write_sample(sample as f32).map_err(|e| cannot_write(path, e))?;
+            for &y in samples {
+                w.write_sample(y).map_err(|e| cannot_write(path, e))?;
+            }
         }
         Ok(())
     }
@@ -114,56 +119,31 @@ impl Outputs {
     }
 }
 
-/// Renders as the arguments say and returns a one-line summary.
-pub fn run(args: &RenderArgs) -> Result<String, String> {
-    // Check everything that can be checked before any file is created.
-    let events = match (&args.midi, args.note) {
-        (Some(path), _) => {
-            let bytes = std::fs::read(path)
-                .map_err(|e| format!("cannot read `{}`: {e}", path.display()))?;
-            Some(midi::read_events(&bytes).map_err(|e| format!("`{}`: {e}", path.display()))?)
-        }
-        (None, Some(key)) => {
-            let velocity = f64::from(args.velocity) / 127.0;
-            Some(vec![
-                TimedEvent { time_s: 0.0, event: Event::NoteOn { key, velocity } },
-                TimedEvent { time_s: args.duration.max(0.0), event: Event::NoteOff { key } },
-            ])
-        }
-        (None, None) => None,
-    };
-    render(args, events.as_deref())
-}
-
-/// Renders `events` with the engine (or, for `None`, the bare model) into the outputs of
-/// `args`; returns a one-line summary.
-pub fn render(args: &RenderArgs, events: Option<&[TimedEvent]>) -> Result<String, String> {
-    // The bare model starts from the paper's Fig. 3 case, the engine from the voice.
-    let patch = match events {
-        Some(_) => args.patch(Patch::default())?,
-        None => args.patch(Patch { glottis: GlottisParams::fig3(), ..Patch::default() })?,
-    };
+/// Renders `request` and returns a one-line summary.
+pub fn render(request: &RenderRequest) -> Result<String, String> {
+    let patch = &request.patch;
     let run = Run {
         model: patch.model,
         params: patch.glottis,
-        fs_hz: args.fs,
-        x1_start_m: args.x1_start_m(),
+        fs_hz: request.fs_hz,
+        x1_start_m: request.x1_start_m,
     };
-    let n = run.samples_in(args.duration).map_err(|e| e.to_string())?;
-    let mut outputs = Outputs::open(args.trace.as_deref(), args.wav.as_deref(), args.fs)?;
-    let (rendered, what) = match events {
-        Some(events) => (render_performance(&patch, args.fs, events, &mut outputs)?, "engine"),
-        None => (render_bare(&patch, &run, n, &mut outputs)?, "bare model"),
+    let n = run.samples_in(request.duration_s).map_err(|e| e.to_string())?;
+    let mut outputs =
+        Outputs::open(request.trace.as_deref(), request.wav.as_deref(), request.fs_hz)?;
+    let (rendered, what) = match &request.events {
+        Some(events) => (render_performance(patch, request.fs_hz, events, &mut outputs)?, "engine"),
+        None => (render_bare(patch, &run, n, &mut outputs)?, "bare model"),
     };
     let written = outputs.finish()?;
     let outputs = if written.is_empty() { "no output file".to_owned() } else { written.join(", ") };
     Ok(format!(
         "rendered {:.3} s ({what}: {} model, {} tract, vowel {}) at {} Hz: {outputs}",
-        rendered as f64 / args.fs,
+        rendered as f64 / request.fs_hz,
         patch.model,
         patch.tract,
         patch.vowel_a,
-        args.fs,
+        request.fs_hz,
     ))
 }
 
@@ -178,13 +158,14 @@ fn render_bare(patch: &Patch, run: &Run, n: usize, outputs: &mut Outputs) -> Res
     for k in 1..=n {
         let s = glottis.tick();
         outputs.state(k as f64 / run.fs_hz, &s)?;
-        outputs.audio(tract.tick(s.u_m3_per_s) / OUTPUT_FULL_SCALE_PA)?;
+        outputs.audio(&[(tract.tick(s.u_m3_per_s) / OUTPUT_FULL_SCALE_PA) as f32])?;
     }
     Ok(n)
 }
 
 /// The playable engine with `patch`, playing `events`, and running on until the last
-/// release has died away.
+/// release has died away. The engine renders blocks that end at the next event (the
+/// output is the same wherever a block ends).
 fn render_performance(
     patch: &Patch,
     fs: f64,
@@ -192,21 +173,35 @@ fn render_performance(
     outputs: &mut Outputs,
 ) -> Result<usize, String> {
     let mut engine = Engine::new(*patch, fs).map_err(|e| e.to_string())?;
+    let at = |e: &TimedEvent| (e.time_s * fs).round() as usize;
     let last_event_s = events.iter().map(|e| e.time_s).fold(0.0, f64::max);
     let end_of_events = (last_event_s * fs).round() as usize;
     let longest = end_of_events + ((patch.release_s + TAIL_MAX_S) * fs) as usize;
     let quiet_needed = (TAIL_QUIET_S * fs) as usize;
+    let mut block = vec![0.0f32; BLOCK];
     let (mut next, mut quiet, mut n) = (0, 0, 0);
     while n < longest {
-        while next < events.len() && (events[next].time_s * fs).round() as usize <= n {
+        while next < events.len() && at(&events[next]) <= n {
             engine.handle(events[next].event);
             next += 1;
         }
-        let y = engine.tick();
-        outputs.audio(y)?;
-        n += 1;
-        quiet = if y.abs() < TAIL_SILENCE { quiet + 1 } else { 0 };
-        if n > end_of_events && engine.active_voices() == 0 && quiet >= quiet_needed {
+        let until = events.get(next).map_or(longest, at).min(longest);
+        let len = (until - n).clamp(1, BLOCK);
+        let out = &mut block[..len];
+        engine.process(out);
+        // Past the last event, the render stops as soon as the tail has been quiet long
+        // enough with every voice idle.
+        let mut end = len;
+        for (i, y) in out.iter().enumerate() {
+            quiet = if f64::from(y.abs()) < TAIL_SILENCE { quiet + 1 } else { 0 };
+            if n + i + 1 > end_of_events && quiet >= quiet_needed && engine.active_voices() == 0 {
+                end = i + 1;
+                break;
+            }
+        }
+        outputs.audio(&out[..end])?;
+        n += end;
+        if end < len {
             break;
         }
     }

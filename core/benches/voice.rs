@@ -11,7 +11,7 @@ mod common;
 use common::{FS_HZ, chord, pink_trombone, sounding_engine};
 use criterion::{BatchSize, Criterion, Throughput, black_box, criterion_group, criterion_main};
 use fulcrum_core::glottis::{Glottis, GlottisParams, Model};
-use fulcrum_core::paper;
+use fulcrum_core::offline::paper;
 use fulcrum_core::tract::{Tract, TractKind, TractParams};
 use fulcrum_core::vowel::Vowel;
 

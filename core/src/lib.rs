@@ -4,18 +4,20 @@
 //! Oscillations": equation numbers in these docs are the paper's. Everything is in SI
 //! units, with the unit in the name where it is not obvious.
 
-pub mod analysis;
+// Real time: allocation-free once built, run in the audio callback.
 pub mod dsp;
 pub mod engine;
-pub mod formant_measure;
 pub mod glottis;
 pub mod monitor;
-pub mod paper;
-pub mod preset;
-pub mod simulate;
 pub mod tract;
 pub mod voice;
 pub mod vowel;
+
+// The parameter table, which both halves read.
+pub mod params;
+
+// Offline: measurements, the paper's cases, simulations, preset files.
+pub mod offline;
 
 pub use glottis::{GlottalSample, Glottis, GlottisParams, Model, ParamId};
 pub use tract::{Tract, TractKind, TractParams};

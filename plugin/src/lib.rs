@@ -1,7 +1,8 @@
 //! Fulcrum as a CLAP and VST3 instrument: nice-plug glue around the core
-//! [`Engine`], and nothing more. Parameters map to a [`Patch`] ([`params`]); note
-//! events split each block so that every event lands on its own sample; the engine is
-//! built at the host's sample rate in `activate`, and `process` never allocates.
+//! [`Engine`], and nothing more. The parameters are the core's table ([`params`]);
+//! states of earlier versions are brought up to date ([`state`]); note events split
+//! each block so that every event lands on its own sample; the engine is built at the
+//! host's sample rate in `activate`, and `process` never allocates.
 
 // nice-plug's export macros (`nice_export_clap!`, `nice_export_vst3!`) expand to the
 // C ABI entry points, which are `unsafe` code: allowed for this crate, whose own code
@@ -11,6 +12,7 @@
 mod editor;
 pub mod monitor;
 pub mod params;
+pub mod state;
 
 use std::num::NonZeroU32;
 use std::sync::Arc;
@@ -22,17 +24,11 @@ use nice_plug_egui::{EguiEditor, EguiEditorState};
 
 use monitor::{EditorLink, KeyEvent, KeyReader, ScopeWriter};
 
-pub use params::{FulcrumParams, PresetChoice};
-
-/// Longest stretch rendered with one set of parameter values, samples: the vibrato's
-/// smoothers advance at least this often.
-const MAX_CHUNK: usize = 64;
+pub use params::FulcrumParams;
 
 /// The instrument.
 pub struct Fulcrum {
     params: Arc<FulcrumParams>,
-    /// `Init` and the factory presets, in [`PresetChoice::ALL`] order.
-    presets: [Patch; PresetChoice::ALL.len()],
     /// Built in `activate`.
     engine: Option<Engine>,
     /// The patch last given to the engine.
@@ -51,11 +47,9 @@ pub struct Fulcrum {
 
 impl Default for Fulcrum {
     fn default() -> Self {
-        let presets = PresetChoice::ALL.map(PresetChoice::patch);
         let (scope, keys, link) = monitor::link();
         Self {
             params: Arc::new(FulcrumParams::default()),
-            presets,
             engine: None,
             patch: Patch::default(),
             scope,
@@ -64,14 +58,6 @@ impl Default for Fulcrum {
             editor_state: editor::default_state(),
             latency: 0,
         }
-    }
-}
-
-impl Fulcrum {
-    /// The patch the parameters describe now, vibrato smoothers advanced by `steps`.
-    fn current_patch(&self, steps: u32) -> Patch {
-        let base = &self.presets[self.params.preset() as usize];
-        self.params.patch(base, steps)
     }
 }
 
@@ -134,16 +120,9 @@ impl Plugin for Fulcrum {
         editor::create(self.params.clone(), self.link.clone(), self.editor_state.clone())
     }
 
-    /// Old states lack the parameters added since: those take their defaults (rather
-    /// than keeping whatever the plugin had before the load), with a warning.
+    /// States of earlier versions are brought up to this one (see [`state`]).
     fn filter_state(state: &mut PluginState) {
-        let defaults = FulcrumParams::default().defaults();
-        for (id, value) in defaults {
-            if !state.params.contains_key(id) {
-                nice_warn!("state has no value for `{id}`: its default is used");
-                state.params.insert(id.to_string(), value);
-            }
-        }
+        state::upgrade(&mut state.params);
     }
 
     fn activate(
@@ -152,7 +131,7 @@ impl Plugin for Fulcrum {
         config: &BufferConfig,
         context: &mut impl ActivateContext<Self>,
     ) -> bool {
-        self.patch = self.current_patch(0);
+        self.patch = self.params.patch();
         match Engine::new(self.patch, f64::from(config.sample_rate)) {
             Ok(engine) => {
                 // The decimators' few samples (3 at 44.1 and 48 kHz by default), so that
@@ -194,7 +173,7 @@ impl Plugin for Fulcrum {
 
         // Parameter changes arrive between process calls (sample-accurate automation splits
         // the block at each): apply them before the notes at the block's first sample.
-        let patch = self.current_patch(0);
+        let patch = self.params.patch();
         if patch != self.patch {
             self.patch = patch;
             engine.set_patch(&patch);
@@ -221,12 +200,7 @@ impl Plugin for Fulcrum {
                 next = context.next_event();
             }
             let until = next.map_or(samples, |e| (e.timing() as usize).min(samples));
-            let end = until.min(pos + MAX_CHUNK).max(pos + 1);
-            let patch = self.current_patch((end - pos) as u32);
-            if patch != self.patch {
-                self.patch = patch;
-                engine.set_patch(&patch);
-            }
+            let end = until.max(pos + 1);
             if observe {
                 engine.process_observed(&mut first[pos..end], &mut self.scope);
             } else {

@@ -1,7 +1,7 @@
 //! The audio side of the editor's data path (the scope ring, the keyboard ring, the
 //! meters) neither allocates nor waits, with the editor closed and with it open.
 
-#[path = "../../tests/common/alloc.rs"]
+#[path = "../../core/tests/common/alloc.rs"]
 mod alloc;
 
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};

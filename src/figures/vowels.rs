@@ -2,9 +2,9 @@
 //! through the formant filter, with each tract's formants (measured from its impulse
 //! response) against Peterson & Barney's, and the same formants as a Markdown table.
 
-use fulcrum_core::analysis::{pitch_hz, power_spectrum};
 use fulcrum_core::engine::{Engine, Event};
-use fulcrum_core::formant_measure::{impulse_response, resonances_hz};
+use fulcrum_core::offline::analysis::{pitch_hz, power_spectrum};
+use fulcrum_core::offline::formant_measure::{impulse_response, resonances_hz};
 use fulcrum_core::tract::{Tract, TractKind, TractParams};
 use fulcrum_core::voice::{Patch, VoiceError, midi_to_hz};
 use fulcrum_core::vowel::{Vowel, VowelData};

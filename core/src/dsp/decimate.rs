@@ -25,7 +25,7 @@
 //! magnitude is −∞; it is floored at [`MAGNITUDE_FLOOR`], below the stopband, which also
 //! spares the delay that attenuation beyond need would cost (the integral above).
 
-use crate::formant_measure::fft;
+use crate::dsp::fft::fft;
 
 /// Kaiser window shape β: sidelobes near −80 dB (Kaiser 1974, the `A ≈ 80 dB` row of his
 /// design rule β = 0.1102·(A − 8.7)).
@@ -232,7 +232,7 @@ fn bessel_i0(x: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::formant_measure::magnitude_spectrum;
+    use crate::dsp::fft::magnitude_spectrum;
 
     /// Points of the FFT the responses are read from (1.5e−5 cycles per input sample).
     const GRID: usize = 1 << 16;

@@ -2,9 +2,10 @@
 
 mod decimate;
 pub mod fastmath;
+pub mod fft;
 mod noise;
 mod smooth;
 
 pub use decimate::Decimator;
 pub use noise::Noise;
-pub use smooth::{OnePole, smoothing_coefficient};
+pub use smooth::{Glide, OnePole, smoothing_coefficient};

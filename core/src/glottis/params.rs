@@ -127,7 +127,7 @@ impl GlottisParams {
         }
     }
 
-    fn slot(&mut self, id: ParamId) -> &mut f64 {
+    pub(crate) fn slot(&mut self, id: ParamId) -> &mut f64 {
         match id {
             ParamId::M => &mut self.m_kg,
             ParamId::B => &mut self.b_n_s_per_m,

@@ -10,6 +10,7 @@ pub use envelope::{Envelope, Stage};
 pub use patch::{MAX_VOICES, Patch, VoiceMode};
 pub use source::{
     Drive, MAX_OVERSAMPLING, Quality, SourceControl, SourceSettings, Steps, VoiceSource,
+    phonation_threshold_pa,
 };
 
 use crate::dsp::{Noise, OnePole, fastmath};
@@ -197,8 +198,10 @@ impl Tracts {
     }
 }
 
-/// Per-cycle random perturbations (jitter of the pitch, shimmer of the pressure),
-/// renewed once per period of the note and smoothed over one period.
+/// Per-cycle random perturbations (jitter of the pitch, shimmer of the pressure): unit
+/// random draws renewed once per period of the note and smoothed over one period, scaled
+/// by the patch's jitter and shimmer as they are on each sample (so a move of either acts
+/// at once).
 #[derive(Clone, Copy, Debug)]
 struct Perturbation {
     phase: f64,
@@ -211,14 +214,35 @@ struct Perturbation {
 /// The continuous controls a voice reads on every sample (already smoothed).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct VoiceControls {
-    /// The fold.
+    /// The fold; its `ps_pa` is the pressure of a note at full velocity.
     pub glottis: GlottisParams,
+    /// The fold's phonation threshold ([`phonation_threshold_pa`]), Pa.
+    pub threshold_pa: f64,
     /// Pitch bend, semitones.
     pub bend_semitones: f64,
     /// Extra vibrato depth from the modulation wheel, cents.
     pub mod_depth_cents: f64,
     /// Breathiness, 0–1.
     pub breathiness: f64,
+    /// Vibrato rate, Hz.
+    pub vibrato_rate_hz: f64,
+    /// Vibrato depth, cents.
+    pub vibrato_depth_cents: f64,
+}
+
+impl VoiceControls {
+    /// The controls of a patch standing still, with the wheels at rest.
+    pub fn of(patch: &Patch) -> Self {
+        Self {
+            glottis: patch.glottis,
+            threshold_pa: phonation_threshold_pa(&patch.glottis),
+            bend_semitones: 0.0,
+            mod_depth_cents: 0.0,
+            breathiness: patch.breathiness,
+            vibrato_rate_hz: patch.vibrato_rate_hz,
+            vibrato_depth_cents: patch.vibrato_depth_cents,
+        }
+    }
 }
 
 /// One voice.
@@ -249,8 +273,11 @@ pub struct Voice {
     /// Note pitch, Hz, gliding in legato.
     pitch: OnePole,
     pitch_target_hz: f64,
-    /// Pressure of this note, Pa.
-    note_ps_pa: f64,
+    /// The share of Ps that this note's velocity gives it, 0–1.
+    velocity_scale: f64,
+    /// Whether the held note's pressure was above the phonation threshold on the last
+    /// sample: a fold that fell silent below it is started again when it rises above.
+    voiced: bool,
     since_note_on_s: f64,
     vibrato_phase: f64,
     /// Order of the last note-on, for stealing.
@@ -310,7 +337,8 @@ impl Voice {
             key: None,
             pitch: OnePole::new(440.0, patch.glide_s, fs_hz),
             pitch_target_hz: 440.0,
-            note_ps_pa: patch.glottis.ps_pa,
+            velocity_scale: 1.0,
+            voiced: false,
             since_note_on_s: 0.0,
             vibrato_phase: 0.0,
             age: 0,
@@ -399,11 +427,14 @@ impl Voice {
         self.catch_up_tracts();
         let sensitivity = patch.velocity_sensitivity.clamp(0.0, 1.0);
         let v = velocity.clamp(0.0, 1.0);
-        self.note_ps_pa = patch.glottis.ps_pa * (1.0 - sensitivity * (1.0 - v));
+        self.velocity_scale = 1.0 - sensitivity * (1.0 - v);
         if self.envelope.stage() == Stage::Idle {
             self.since_note_on_s = 0.0;
             self.vibrato_phase = 0.0;
-            self.source.start(source::target_amplitude_m(self.note_ps_pa));
+            let threshold = self.threshold_pa(patch, phonation_threshold_pa(&patch.glottis));
+            let ps_pa = patch.glottis.ps_pa * self.velocity_scale;
+            self.voiced = ps_pa > threshold;
+            self.source.start(source::target_amplitude_m(ps_pa - threshold));
         } else if !glide {
             self.since_note_on_s = 0.0;
         }
@@ -411,6 +442,17 @@ impl Voice {
         self.age = age;
         self.envelope.set_times(patch.attack_s, patch.release_s, self.fs_hz);
         self.envelope.gate_on();
+    }
+
+    /// The threshold below which the regulated seesaw falls silent, Pa: `threshold_pa`
+    /// with the regulated drive, 0 for the paper's drive (which keeps whatever swing it was
+    /// started with) and the surface-wave model (whose physics has a threshold of its own).
+    fn threshold_pa(&self, patch: &Patch, threshold_pa: f64) -> f64 {
+        if (patch.drive, patch.model) == (Drive::Regulated, crate::glottis::Model::Seesaw) {
+            threshold_pa
+        } else {
+            0.0
+        }
     }
 
     /// Releases the note.
@@ -563,20 +605,28 @@ impl Voice {
         } else {
             1.0
         };
-        self.vibrato_phase = (self.vibrato_phase + patch.vibrato_rate_hz * dt).fract();
-        let vibrato_cents = (patch.vibrato_depth_cents * vibrato_in + controls.mod_depth_cents)
+        self.vibrato_phase = (self.vibrato_phase + controls.vibrato_rate_hz * dt).fract();
+        let vibrato_cents = (controls.vibrato_depth_cents * vibrato_in + controls.mod_depth_cents)
             * fastmath::sin_turns(self.vibrato_phase);
         let (jitter, shimmer) = self.perturb(base_hz, patch, dt);
         let f0_hz = base_hz
             * fastmath::exp2((controls.bend_semitones * 100.0 + vibrato_cents) / 1200.0)
             * (1.0 + jitter);
 
-        // Pressure: the note's, shaped by the envelope (U ∝ √Ps, so Ps ∝ level² makes
-        // the flow follow the level), with shimmer.
-        let ps_note = self.note_ps_pa * shimmer;
+        // Pressure: Ps as it is now, at the note's velocity, shaped by the envelope
+        // (U ∝ √Ps, so Ps ∝ level² makes the flow follow the level), with shimmer. The
+        // regulated seesaw swings in proportion to how far the pressure stands above the
+        // phonation threshold, falls silent below it and starts again above it.
+        let ps_note = controls.glottis.ps_pa * self.velocity_scale * shimmer;
         let ps_pa = ps_note * level * level;
         let held = matches!(self.envelope.stage(), Stage::Attack | Stage::Sustain);
-        let swing_m = source::target_amplitude_m(ps_note) * if held { 1.0 } else { level };
+        let above_pa = ps_note - self.threshold_pa(patch, controls.threshold_pa);
+        let swing_m = source::target_amplitude_m(above_pa) * if held { 1.0 } else { level };
+        let voiced = above_pa > 0.0;
+        if held && voiced && !self.voiced {
+            self.source.start(swing_m);
+        }
+        self.voiced = voiced;
         let mut glottis = controls.glottis;
         glottis.ps_pa = ps_pa;
         // Level across the range: transposing time makes dU/dt, and so the radiated
@@ -687,11 +737,11 @@ impl Voice {
         p.phase += f0_hz * dt;
         if p.phase >= 1.0 {
             p.phase = p.phase.fract();
-            p.jitter_target = patch.jitter * self.noise.gaussian();
-            p.shimmer_target = patch.shimmer_db * self.noise.gaussian();
+            p.jitter_target = self.noise.gaussian();
+            p.shimmer_target = self.noise.gaussian();
         }
-        let jitter = p.jitter.next(p.jitter_target);
-        let shimmer_db = p.shimmer.next(p.shimmer_target);
+        let jitter = patch.jitter * p.jitter.next(p.jitter_target);
+        let shimmer_db = patch.shimmer_db * p.shimmer.next(p.shimmer_target);
         (jitter, fastmath::exp(shimmer_db / 20.0 * core::f64::consts::LN_10))
     }
 }

@@ -1,7 +1,7 @@
 //! Every setting of the playable instrument, with defaults for a natural adult voice.
 
 use crate::glottis::{Contact, GlottisParams, Model};
-use crate::tract::{DEFAULT_TRACT_LENGTH_CM, TractKind};
+use crate::tract::TractKind;
 use crate::vowel::Vowel;
 
 use super::source::{Drive, Quality, SourceSettings};
@@ -77,52 +77,46 @@ pub struct Patch {
 pub const MAX_VOICES: usize = 64;
 
 impl Default for Patch {
-    /// A natural adult voice:
-    /// - the fold of [`SourceSettings::default`] at Ps = 800 Pa, the upper end of the
-    ///   lung pressures of speech and singing models (500–800 Pa; Titze 1994) and well
-    ///   above the phonation threshold of 0.2–0.5 kPa;
-    /// - vibrato of 5.5 Hz and ±30 cents after 0.3 s (singers' vibrato is 5–7 Hz, with
-    ///   extents of ±0.3 to ±1 semitone; Sundberg 1987, "The Science of the Singing
-    ///   Voice");
-    /// - jitter 0.5% and shimmer 0.3 dB, inside the ranges of healthy voices (jitter
-    ///   under 1%, shimmer under 0.35 dB; Baken 1987);
-    /// - attack 40 ms and release 120 ms, a sung onset and offset;
-    /// - the vowel /ɑ/ in a 17 cm tube.
+    /// A natural adult voice: every parameter at the default of its row in the
+    /// [parameter table](crate::params), where each default cites its source.
     fn default() -> Self {
-        let source = SourceSettings::default();
-        let mut glottis = source.params;
-        glottis.ps_pa = 800.0;
+        Self::defaults()
+    }
+}
+
+impl Patch {
+    /// A patch to write every row's default into (see [`Patch::defaults`]); its values
+    /// are never seen.
+    pub(crate) const fn placeholder() -> Self {
         Self {
-            glottis,
-            model: source.model,
-            drive: source.drive,
-            quality: source.quality,
-            contact: source.contact,
+            glottis: GlottisParams::fig3(),
+            model: Model::Seesaw,
+            drive: Drive::Regulated,
+            quality: Quality { oversampling: 1, blamp: false },
+            contact: Contact::Sealed,
             tract: TractKind::Tube,
-            tract_length_cm: DEFAULT_TRACT_LENGTH_CM,
+            tract_length_cm: 0.0,
             vowel_a: Vowel::Aa,
-            vowel_b: Vowel::Iy,
+            vowel_b: Vowel::Aa,
             morph: 0.0,
-            breathiness: 0.05,
-            vibrato_rate_hz: 5.5,
-            vibrato_depth_cents: 30.0,
-            vibrato_delay_s: 0.3,
-            jitter: 0.005,
-            shimmer_db: 0.3,
-            attack_s: 0.04,
-            release_s: 0.12,
-            velocity_sensitivity: 0.6,
-            bend_range_semitones: 2.0,
-            glide_s: 0.08,
-            voices: 8,
+            breathiness: 0.0,
+            vibrato_rate_hz: 0.0,
+            vibrato_depth_cents: 0.0,
+            vibrato_delay_s: 0.0,
+            jitter: 0.0,
+            shimmer_db: 0.0,
+            attack_s: 0.0,
+            release_s: 0.0,
+            velocity_sensitivity: 0.0,
+            bend_range_semitones: 0.0,
+            glide_s: 0.0,
+            voices: 1,
             mode: VoiceMode::Poly,
             drone: false,
             gain_db: 0.0,
         }
     }
-}
 
-impl Patch {
     /// The patch with no expression: no vibrato, jitter, shimmer or breath. What the
     /// physics tests play, so that pitch and level are the model's alone.
     pub fn plain() -> Self {

@@ -494,7 +494,12 @@ impl VoiceSource {
     pub fn calibrate(&mut self, ps_pa: f64) {
         let f = self.f_linear_hz;
         let n = (40.0 * self.fs_hz / f) as usize;
-        let swing_m = target_amplitude_m(ps_pa);
+        // The swing a note at this pressure aims for (see `Voice::begin_tick`).
+        let regulated =
+            (self.settings.drive, self.settings.model) == (Drive::Regulated, Model::Seesaw);
+        let threshold_pa =
+            if regulated { phonation_threshold_pa(&self.settings.params) } else { 0.0 };
+        let swing_m = target_amplitude_m(ps_pa - threshold_pa);
         self.start(swing_m);
         for _ in 0..n {
             self.tick(&SourceControl { f0_hz: f, ps_pa, swing_m });
@@ -733,4 +738,26 @@ fn linear_frequency_hz(p: &GlottisParams) -> f64 {
 /// The swing the regulated seesaw aims for at `ps_pa`, m.
 pub fn target_amplitude_m(ps_pa: f64) -> f64 {
     (AMPLITUDE_PER_PA_M * ps_pa).clamp(0.0, MAX_AMPLITUDE_M)
+}
+
+/// Shortest mucosal travel time τ that [`phonation_threshold_pa`] divides by, s: a fold
+/// with no surface wave at all would never phonate, which is no setting to give a
+/// player.
+const MIN_THRESHOLD_TAU_S: f64 = 1e-4;
+
+/// The phonation threshold pressure of the fold, Pa: the subglottal pressure below which
+/// the air cannot make up for the tissue's damping, so the regulated seesaw falls silent.
+///
+/// Titze's small-amplitude result (Titze 1988, "The physics of small-amplitude
+/// oscillation of the vocal folds", JASA 83:1536) is `Pth = (kt·B·c/T)·ξ0`, with B the
+/// damping per unit area, c the mucosal wave's speed, T the fold's thickness and ξ0 the
+/// prephonatory half-width. In this model's quantities B per unit area is B/S_M, the wave
+/// crosses the thickness in τ (c = T/τ, eq. 14), and the half-width at rest is the exit's,
+/// X02 + r·X0 (eq. 4 at X1 = 0, where the exit sets the flow of eq. 13):
+/// `Pth = kt·B·(X02 + r·X0)/(S_M·τ)`. The damping B therefore acts under the regulated
+/// drive, which cancels B's braking itself: more damping, a higher threshold, a softer
+/// voice at the same Ps. At the instrument's defaults it is about 58 Pa.
+pub fn phonation_threshold_pa(p: &GlottisParams) -> f64 {
+    let half_width_m = (p.x02_m + p.r * p.x0_m).max(0.0);
+    p.kt * p.b_n_s_per_m * half_width_m / (p.sm_m2 * p.tau_s.max(MIN_THRESHOLD_TAU_S))
 }

@@ -4,7 +4,8 @@
 use std::sync::atomic::Ordering;
 
 use egui::{ComboBox, RichText, Ui};
-use fulcrum_core::preset;
+use fulcrum_core::offline::preset;
+use fulcrum_core::params::Group;
 use nice_plug::context::gui::GuiContext;
 use nice_plug::params::internals::ParamPtr;
 use nice_plug::prelude::Params;
@@ -12,25 +13,22 @@ use nice_plug_egui::widgets::ParamSlider;
 use nice_plug_egui::widgets::generic_ui::ParamWidget;
 
 use crate::monitor::Meters;
-use crate::params::{FulcrumParams, PresetChoice};
+use fulcrum_core::voice::Patch;
+
+use crate::params::{FulcrumParams, shown};
 
 /// Stepped parameters with at most this many values get a menu instead of a slider.
 const MENU_STEPS: usize = 12;
 
-/// The groups, open or closed at first.
-const GROUPS: [(&str, bool); 5] = [
-    ("Glottis", true),
-    ("Vowel and tract", true),
-    ("Expression", false),
-    ("Envelope and voices", false),
-    ("Output", false),
-];
+/// The groups open at first.
+const OPEN: [Group; 2] = [Group::Glottis, Group::Tract];
 
-/// Every parameter but the preset, under collapsible group headers.
+/// Every parameter, under collapsible group headers.
 pub fn all(ui: &mut Ui, params: &FulcrumParams, gui: &GuiContext) {
     let map = params.param_map();
     egui::ScrollArea::vertical().auto_shrink([false, false]).show(ui, |ui| {
-        for (group, open) in GROUPS {
+        for group in Group::ALL {
+            let (group, open) = (group.name(), OPEN.contains(&group));
             egui::CollapsingHeader::new(RichText::new(group).strong()).default_open(open).show(
                 ui,
                 |ui| {
@@ -98,7 +96,7 @@ fn menu(ui: &mut Ui, ptr: ParamPtr, steps: usize, gui: &GuiContext) {
 }
 
 /// Sets a parameter as a user gesture, so the host records it.
-fn set(gui: &GuiContext, ptr: ParamPtr, normalized: f32) {
+pub fn set(gui: &GuiContext, ptr: ParamPtr, normalized: f32) {
     // SAFETY: `ptr` is a live parameter of this plugin (see `row`).
     unsafe {
         gui.raw_begin_set_parameter(ptr);
@@ -107,49 +105,41 @@ fn set(gui: &GuiContext, ptr: ParamPtr, normalized: f32) {
     }
 }
 
-/// The preset menu: choosing a preset sets every parameter to its value, so the host's
-/// knobs show the preset (and the preset parameter names it).
+/// The preset menu: choosing a preset sets every parameter to the preset's value (its
+/// default where the preset says nothing), through the host, so automation and undo see
+/// it. It names the preset the parameters are at, if any.
 pub fn preset_menu(ui: &mut Ui, params: &FulcrumParams, gui: &GuiContext) {
-    let current = params.preset();
-    let name = |c: PresetChoice| {
-        c.factory_id()
-            .and_then(preset::find)
-            .map_or_else(|| "Init".to_owned(), |f| f.preset.name.clone())
-    };
+    let presets: Vec<(String, Patch)> = std::iter::once(("Init".to_owned(), Patch::default()))
+        .chain(preset::factory().into_iter().map(|f| (f.preset.name, f.preset.patch)))
+        .collect();
+    let now = params.patch();
+    let current = presets.iter().find(|(_, p)| *p == now).map_or("Custom", |(n, _)| n.as_str());
     ui.label("Preset");
     let mut chosen = None;
-    ComboBox::from_id_salt("preset").width(200.0).selected_text(name(current)).show_ui(ui, |ui| {
-        for c in PresetChoice::ALL {
-            if ui.selectable_label(c == current, name(c)).clicked() {
-                chosen = Some(c);
+    ComboBox::from_id_salt("preset").width(200.0).selected_text(current).show_ui(ui, |ui| {
+        for (name, patch) in &presets {
+            if ui.selectable_label(name == current, name).clicked() {
+                chosen = Some(*patch);
             }
         }
     });
-    if let Some(c) = chosen {
-        apply_preset(params, c, gui);
+    if let Some(patch) = chosen {
+        apply_patch(params, &patch, gui);
     }
 }
 
-/// Sets every parameter to the value `choice` gives it.
-pub fn apply_preset(params: &FulcrumParams, choice: PresetChoice, gui: &GuiContext) {
-    let patch = choice.patch();
-    // Parameters whose defaults are the preset's values: their default positions are the
-    // targets.
-    let targets = FulcrumParams::new(&patch).param_map();
-    for (id, ptr, _) in params.param_map() {
-        let target = if id == "preset" {
-            // SAFETY: `ptr` is a live parameter of `params`.
-            let steps = unsafe { ptr.step_count() }.unwrap_or(1).max(1);
-            let index = PresetChoice::ALL.iter().position(|c| *c == choice).unwrap_or(0);
-            index as f32 / steps as f32
-        } else if let Some((_, t, _)) = targets.iter().find(|(i, _, _)| *i == id) {
-            // SAFETY: `t` points into `targets`, alive for this loop.
-            unsafe { t.default_normalized_value() }
-        } else {
-            continue;
-        };
-        set(gui, ptr, target);
+/// Sets every parameter to the value it has in `patch`.
+pub fn apply_patch(params: &FulcrumParams, patch: &Patch, gui: &GuiContext) {
+    for (param, slot) in params.slots() {
+        set_value(gui, slot.ptr(), shown(param.info(), patch.get(param)));
     }
+}
+
+/// Sets a parameter to `value` as it shows it, as a user gesture.
+pub fn set_value(gui: &GuiContext, ptr: ParamPtr, value: f64) {
+    // SAFETY: `ptr` is a live parameter of this plugin.
+    let normalized = unsafe { ptr.preview_normalized(value as f32) };
+    set(gui, ptr, normalized);
 }
 
 /// Output level, voices sounding and the sample rate.

@@ -102,7 +102,7 @@ impl NiceEguiApp for App {
         egui::Panel::left("parameters").default_size(360.0).resizable(true).show(ui, |ui| {
             controls::all(ui, &self.params, &gui);
         });
-        let patch = self.params.target_patch();
+        let patch = self.params.patch();
         egui::CentralPanel::default().show(ui, |ui| {
             let width = ui.available_width();
             let height = ui.available_height();

@@ -9,7 +9,10 @@ use fulcrum_core::vowel::{Vowel, VowelData};
 use nice_plug::context::gui::GuiContext;
 
 use super::{ACCENT, ENTRY, FLOW};
-use crate::params::{FulcrumParams, VowelChoice};
+use fulcrum_core::params::Param;
+
+use super::controls;
+use crate::params::FulcrumParams;
 
 /// Formant axis of the formant view, Hz.
 const FORMANT_AXIS_HZ: f32 = 4000.0;
@@ -147,7 +150,6 @@ pub fn vowel_pad(ui: &mut Ui, patch: &Patch, params: &FulcrumParams, gui: &GuiCo
     let x = patch.morph.clamp(0.0, 1.0) as f32;
     painter.line_segment([a, b], Stroke::new(2.0, ACCENT));
     painter.circle_filled(a + (b - a) * x, 7.0, ACCENT);
-    let setter = gui.param_setter();
     for v in Vowel::ALL {
         let p = point(v);
         let chosen = v == patch.vowel_a || v == patch.vowel_b;
@@ -175,24 +177,27 @@ pub fn vowel_pad(ui: &mut Ui, patch: &Patch, params: &FulcrumParams, gui: &GuiCo
         .map(|(v, _)| v);
     if response.clicked() || response.secondary_clicked() {
         if let Some(v) = nearest {
-            let param =
-                if response.clicked() { &params.tract.vowel_a } else { &params.tract.vowel_b };
-            setter.begin_set_parameter(param);
-            setter.set_parameter(param, VowelChoice::of(v));
-            setter.end_set_parameter(param);
+            let row = if response.clicked() { Param::VowelA } else { Param::VowelB };
+            if let Some(ptr) = params.ptr(row) {
+                controls::set_value(gui, ptr, v.index() as f64);
+            }
         }
         return;
     }
-    let morph = &params.tract.morph;
-    if response.drag_started() {
-        setter.begin_set_parameter(morph);
-    }
-    if response.dragged() {
-        let ab = b - a;
-        let t = if ab.length_sq() > 1.0 { (pointer - a).dot(ab) / ab.length_sq() } else { 0.0 };
-        setter.set_parameter(morph, t.clamp(0.0, 1.0));
-    }
-    if response.drag_stopped() {
-        setter.end_set_parameter(morph);
+    let Some(morph) = params.ptr(Param::Morph) else { return };
+    // SAFETY: `morph` points into `params`, alive for this call.
+    unsafe {
+        if response.drag_started() {
+            gui.raw_begin_set_parameter(morph);
+        }
+        if response.dragged() {
+            let ab = b - a;
+            let t = if ab.length_sq() > 1.0 { (pointer - a).dot(ab) / ab.length_sq() } else { 0.0 };
+            // The morph's range is 0–1, linear: its normalised value is the value.
+            gui.raw_set_parameter_normalized(morph, t.clamp(0.0, 1.0));
+        }
+        if response.drag_stopped() {
+            gui.raw_end_set_parameter(morph);
+        }
     }
 }

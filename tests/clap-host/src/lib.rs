@@ -191,6 +191,13 @@ impl Plugin {
         Some(String::from_utf8_lossy(bytes).into_owned())
     }
 
+    /// The value the plugin takes for `text` (as a user types it into a host's field).
+    pub fn value_of(&mut self, id: u32, text: &str) -> Option<f64> {
+        let handle = self.instance.plugin_handle();
+        let text = std::ffi::CString::new(text).ok()?;
+        self.params.text_to_value(&handle, ClapId::new(id), &text)
+    }
+
     /// The plugin's state.
     pub fn save(&mut self) -> Result<Vec<u8>, AnyError> {
         let handle = self.instance.plugin_handle();
@@ -279,4 +286,19 @@ impl Plugin {
         self.instance.deactivate(processor);
         Ok(out)
     }
+}
+
+/// Frames in `s` seconds at [`FS_HZ`].
+pub fn frames(s: f64) -> usize {
+    (s * FS_HZ).round() as usize
+}
+
+/// The parameter named `name`.
+pub fn find<'a>(params: &'a [Param], name: &str) -> &'a Param {
+    params.iter().find(|p| p.name == name).unwrap_or_else(|| panic!("no parameter `{name}`"))
+}
+
+/// Root mean square.
+pub fn rms(x: &[f32]) -> f64 {
+    (x.iter().map(|v| f64::from(*v).powi(2)).sum::<f64>() / x.len().max(1) as f64).sqrt()
 }

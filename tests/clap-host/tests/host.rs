@@ -5,8 +5,8 @@
 //! assert_process_allocs`): in that debug build an allocation inside `process()` aborts
 //! the whole test process, so a passing run also shows the audio path never allocates.
 
-use fulcrum_clap_host::{Ev, FS_HZ, Param, Plugin, bundle_path};
-use fulcrum_core::analysis::pitch_hz;
+use fulcrum_clap_host::{Ev, FS_HZ, Param, Plugin, bundle_path, find, frames, rms};
+use fulcrum_core::offline::analysis::pitch_hz;
 
 fn plugin() -> Plugin {
     let path = bundle_path();
@@ -16,18 +16,6 @@ fn plugin() -> Plugin {
         path.display()
     );
     Plugin::load(&path).unwrap_or_else(|e| panic!("loading {}: {e}", path.display()))
-}
-
-fn frames(s: f64) -> usize {
-    (s * FS_HZ).round() as usize
-}
-
-fn find<'a>(params: &'a [Param], name: &str) -> &'a Param {
-    params.iter().find(|p| p.name == name).unwrap_or_else(|| panic!("no parameter `{name}`"))
-}
-
-fn rms(x: &[f32]) -> f64 {
-    (x.iter().map(|v| f64::from(*v).powi(2)).sum::<f64>() / x.len().max(1) as f64).sqrt()
 }
 
 fn peak(x: &[f32]) -> f64 {
@@ -81,8 +69,19 @@ fn every_parameter_is_listed_grouped_and_automatable_with_its_unit() {
         assert_eq!(p.value(q.id), Some(q.default), "{} does not start at its default", q.name);
     }
     // The user's parameters are grouped (nice-plug may add an ungrouped bypass).
-    let grouped: Vec<_> = params.iter().filter(|q| !q.module.is_empty()).collect();
-    assert_eq!(grouped.len(), 34, "{params:#?}");
+    // They are the rows of the parameter table that hosts see, in its order, with its
+    // names and groups.
+    let grouped: Vec<(&str, &str)> = params
+        .iter()
+        .filter(|q| !q.module.is_empty())
+        .map(|q| (q.name.as_str(), q.module.as_str()))
+        .collect();
+    let rows: Vec<(&str, &str)> = fulcrum_core::params::TABLE
+        .iter()
+        .filter(|i| i.host)
+        .map(|i| (i.name, i.group.name()))
+        .collect();
+    assert_eq!(grouped, rows);
     for (name, unit) in [
         ("Fulcrum X0", "mm"),
         ("Ratio r", ""),

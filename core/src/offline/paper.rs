@@ -7,7 +7,7 @@
 //! perturbation, [`WAVE_START_M`].
 
 use crate::glottis::{ConfigError, DEFAULT_X1_START_M, GlottisParams, Model};
-use crate::simulate::Run;
+use crate::offline::simulate::Run;
 
 /// The paper's sample rate (Section 3), Hz.
 pub const PAPER_FS_HZ: f64 = 22_050.0;

@@ -5,10 +5,10 @@
 //! Every test prints what it measured; run
 //! `cargo test --test voice -- --nocapture --test-threads 1` to read the figures.
 
-use fulcrum_core::analysis::{inharmonic_db, pitch_hz, power_spectrum};
 use fulcrum_core::dsp::Noise;
 use fulcrum_core::engine::{Engine, Event};
 use fulcrum_core::glottis::Model;
+use fulcrum_core::offline::analysis::{inharmonic_db, pitch_hz, power_spectrum};
 use fulcrum_core::tract::TractKind;
 use fulcrum_core::voice::{Drive, MAX_VOICES, Patch, Quality, VoiceMode, midi_to_hz};
 use fulcrum_core::vowel::Vowel;
@@ -523,7 +523,8 @@ fn aliasing_of_an_880_hz_aa_at_44_1_khz() {
 #[test]
 fn in_a_drone_the_stiffness_sets_the_pitch() {
     let fs = 48_000.0;
-    for k_n_per_m in [40.0, 80.0, 200.0, 600.0] {
+    // Across the stiffness range of the parameter table (10–500 N/m).
+    for k_n_per_m in [40.0, 80.0, 200.0, 500.0] {
         let mut patch = Patch { drone: true, ..Patch::plain() };
         patch.glottis.k_n_per_m = k_n_per_m;
         let expected = (k_n_per_m / patch.glottis.m_kg).sqrt() / std::f64::consts::TAU;

@@ -1,13 +1,13 @@
 //! Vowels: the tube and formant tracts fed by the glottal flow (issue 3).
 //!
 //! Formants are measured from each tract's impulse response (the peaks of
-//! |U_lips/U_glottis|, see `fulcrum_core::formant_measure`). Run
+//! |U_lips/U_glottis|, see `fulcrum_core::offline::formant_measure`). Run
 //! `cargo test --test vowels -- --ignored --nocapture` for the measured table.
 //! Golden renders live in `tests/data/golden/`; regenerate them with
 //! `FULCRUM_BLESS=1 cargo test --test vowels golden`.
 
-use fulcrum_core::formant_measure::{impulse_response, resonances_hz};
-use fulcrum_core::paper;
+use fulcrum_core::offline::formant_measure::{impulse_response, resonances_hz};
+use fulcrum_core::offline::paper;
 use fulcrum_core::tract::{LipModel, Tract, TractKind, TractParams, Tube, TubeParams};
 use fulcrum_core::vowel::{AreaFunction, Vowel, VowelData};
 

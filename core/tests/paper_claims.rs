@@ -1,8 +1,9 @@
 //! The paper's claims, checked on rendered data (Sections 4 and Figs. 3–6).
 
-use fulcrum_core::analysis::{self, CycleMetrics};
-use fulcrum_core::simulate::Run;
-use fulcrum_core::{GlottalSample, paper};
+use fulcrum_core::GlottalSample;
+use fulcrum_core::offline::analysis::{self, CycleMetrics};
+use fulcrum_core::offline::paper;
+use fulcrum_core::offline::simulate::Run;
 
 const RATES_HZ: [f64; 4] = [22_050.0, 44_100.0, 48_000.0, 96_000.0];
 
@@ -54,25 +55,49 @@ fn fig3_waveform_is_independent_of_the_sample_rate() {
     assert!(r > 0.9999, "one period of U at 22.05 vs 96 kHz correlates at {r}");
 }
 
+/// The exit of the seesaw swings against its entry (Fig. 3), which eq. (4) makes so by
+/// construction and no measurement of the seesaw can contradict; what can be measured is
+/// that the surface-wave model, run by the same integrator, is not in antiphase: its exit
+/// follows the entry with the delay of eq. (14), a phase lag of 2π·f0·τ at its own pitch.
 #[test]
-fn entry_and_exit_move_in_antiphase() {
-    let s = steady(&paper::fig3(48_000.0), 0.0, 0.5);
-    let r = analysis::correlation(&column(&s, |s| s.x1_m), &column(&s, |s| s.x2_m));
-    assert!(r <= -0.99, "correlation of X1 and X2 {r}");
+fn the_surface_wave_exit_lags_its_entry_by_the_mucosal_delay() {
+    let fs = 96_000.0;
+    let run = paper::fig6_wave(fs);
+    let s = steady(&run, 0.5, 0.5);
+    let (x1, x2) = (column(&s, |s| s.x1_m), column(&s, |s| s.x2_m));
+    let f0 = analysis::f0_hz(&x1, fs).expect("oscillates");
+    let period = (fs / f0).round() as usize;
+    // The lag of X2 behind X1 at which they correlate best, refined by a parabola.
+    let corr = |lag: usize| {
+        analysis::correlation(&x1[..x1.len() - period], &x2[lag..x2.len() - period + lag])
+    };
+    let best = (0..period / 2).max_by(|&a, &b| corr(a).total_cmp(&corr(b))).unwrap();
+    let (l, c, r) = (corr(best.saturating_sub(1)), corr(best), corr(best + 1));
+    let lag_s = (best as f64 + 0.5 * (l - r) / (l - 2.0 * c + r)) / fs;
+    let phase = 2.0 * std::f64::consts::PI * f0 * lag_s;
+    let expected = 2.0 * std::f64::consts::PI * f0 * run.params.tau_s;
+    println!(
+        "surface wave: f0 {f0:.2} Hz, X2 lags X1 by {:.3} ms ({phase:.3} rad), 2π·f0·τ = {expected:.3} rad",
+        lag_s * 1e3
+    );
+    // X2 = X1 − τẊ1 for a sinusoid lags by atan(ωτ) with a gain of √(1 + (ωτ)²); the
+    // delay of eq. (14) is its small-angle form.
+    let exact = expected.atan();
+    assert!((phase - exact).abs() < 0.05 * exact, "phase lag {phase} rad, expected {exact}");
 }
 
 #[test]
-fn raising_r_raises_flow_and_exit_swing_in_proportion_and_keeps_the_entry_swing() {
+fn raising_r_raises_the_flow_and_keeps_the_entry_swing() {
+    // X2 = −r(X1 − X0) makes the exit's swing r times the entry's by construction; what
+    // the paper's Fig. 4 claims beyond it is that the entry swings the same at every r
+    // (the force of eq. 12 follows the ratio of the areas, not r) and the flow grows.
     let m: Vec<CycleMetrics> = paper::fig4(48_000.0).iter().map(|r| metrics(r, 0.0)).collect();
     let r = paper::FIG4_R;
     for i in 1..m.len() {
         assert!(m[i].peak_flow_m3_per_s > m[i - 1].peak_flow_m3_per_s, "peak flow, r = {}", r[i]);
-        assert!(m[i].x2_amplitude_m > m[i - 1].x2_amplitude_m, "X2 amplitude, r = {}", r[i]);
     }
-    let x2_per_r: Vec<f64> = m.iter().zip(r).map(|(m, r)| m.x2_amplitude_m / r).collect();
-    for (i, v) in x2_per_r.iter().enumerate() {
-        assert!((v / x2_per_r[0] - 1.0).abs() < 0.02, "X2 amplitude / r at r = {}: {v}", r[i]);
-        let x1 = m[i].x1_amplitude_m / m[0].x1_amplitude_m;
+    for (i, m_i) in m.iter().enumerate() {
+        let x1 = m_i.x1_amplitude_m / m[0].x1_amplitude_m;
         assert!((x1 - 1.0).abs() < 0.02, "X1 amplitude ratio {x1} at r = {}", r[i]);
     }
 }

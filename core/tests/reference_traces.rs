@@ -5,7 +5,7 @@
 
 use std::collections::HashMap;
 
-use fulcrum_core::simulate::Run;
+use fulcrum_core::offline::simulate::Run;
 use fulcrum_core::{GlottisParams, Model};
 
 struct Reference {

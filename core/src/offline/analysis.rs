@@ -3,7 +3,7 @@
 //! use them to check the paper's claims on rendered data.
 
 use crate::GlottalSample;
-use crate::formant_measure::fft;
+use crate::dsp::fft::fft;
 
 /// Mean of a signal (0 for an empty one).
 pub fn mean(x: &[f64]) -> f64 {

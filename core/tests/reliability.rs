@@ -6,11 +6,11 @@
 //! reliability long -- --nocapture` renders the full hour. `PROPTEST_CASES=1000` widens
 //! the property tests.
 
-use fulcrum_core::analysis::pitch_hz;
 use fulcrum_core::dsp::Noise;
 use fulcrum_core::engine::{Engine, Event};
-use fulcrum_core::formant_measure::{impulse_response, resonances_hz};
 use fulcrum_core::glottis::{Contact, Model, ParamId};
+use fulcrum_core::offline::analysis::pitch_hz;
+use fulcrum_core::offline::formant_measure::{impulse_response, resonances_hz};
 use fulcrum_core::tract::{Tract, TractKind, TractParams};
 use fulcrum_core::voice::{Drive, MAX_VOICES, OUTPUT_LIMIT, Patch, Quality, VoiceMode, midi_to_hz};
 use fulcrum_core::vowel::Vowel;

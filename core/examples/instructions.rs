@@ -1,0 +1,39 @@
+//! One voice for an instruction count: `valgrind --tool=callgrind` of
+//! `target/release/examples/instructions MODE SECONDS` (MODE `still`, or `automated`: the
+//! stiffness K moved on every 128-sample block, as a host's automation moves it). The
+//! difference between two lengths, divided by the samples between them, is the cost per
+//! output sample without the set-up (BENCHMARKS.md).
+
+use fulcrum_core::engine::{Engine, Event};
+use fulcrum_core::voice::Patch;
+
+const FS_HZ: f64 = 48_000.0;
+const BLOCK: usize = 128;
+
+fn main() {
+    let mut args = std::env::args().skip(1);
+    let mode = args.next().unwrap_or_else(|| "still".into());
+    let seconds: f64 = args.next().and_then(|s| s.parse().ok()).unwrap_or(1.0);
+    let automated = match mode.as_str() {
+        "still" => false,
+        "automated" => true,
+        other => {
+            eprintln!("instructions: MODE is `still` or `automated`, not `{other}`");
+            std::process::exit(2);
+        }
+    };
+    let mut e = Engine::new(Patch { voices: 1, ..Patch::default() }, FS_HZ).expect("builds");
+    e.handle(Event::NoteOn { key: 57, velocity: 0.8 });
+    let mut buf = [0.0f32; BLOCK];
+    let mut sum = 0.0f64;
+    for b in 0..(seconds * FS_HZ) as usize / BLOCK {
+        if automated {
+            let mut p = *e.patch();
+            p.glottis.k_n_per_m = 80.0 + 20.0 * (b as f64 * 0.01).sin();
+            e.set_patch(&p);
+        }
+        e.process(&mut buf);
+        sum += buf.iter().map(|v| f64::from(v.abs())).sum::<f64>();
+    }
+    println!("{mode} {seconds} s: mean |y| {:.6}", sum / (seconds * FS_HZ));
+}

@@ -1,0 +1,414 @@
+//! The engine the plugin, the standalone and the offline renderer all run: voices
+//! allocated once, note events, live controls at control rate, one mono output.
+//!
+//! Every call but [`Engine::new`] is allocation-free, lock-free and cannot panic, so the
+//! whole engine may run in an audio callback. Events take effect between two samples: a
+//! host splits its block at each event's offset and calls [`Engine::process`] on the
+//! pieces. Controls move once per control period aligned to the absolute sample index
+//! ([`controls`]), so the output does not depend on where a host splits its blocks.
+//!
+//! The parts: [`notes`] keeps the keys held and picks voices, [`controls`] smooths the
+//! live controls, and this module schedules events and renders.
+
+mod controls;
+mod event;
+mod notes;
+
+pub use controls::{CONTROL_PERIOD, MOD_WHEEL_DEPTH_CENTS};
+pub use event::Event;
+
+use crate::monitor::{Observer, ScopeFrame};
+use crate::voice::{
+    Begun, MAX_VOICES, OUTPUT_FULL_SCALE_PA, OUTPUT_LIMIT, Patch, Stage, Voice, VoiceControls,
+    VoiceError, VoiceMode,
+};
+use controls::{Controls, Period};
+use notes::{Keys, pick_voice};
+
+/// Seed of the first voice's noise; voice i has `VOICE_SEED + i`, so every render of the
+/// same events is the same.
+const VOICE_SEED: u64 = 0x5EED_0000;
+
+/// A polyphonic Fulcrum.
+#[derive(Clone, Debug)]
+pub struct Engine {
+    fs_hz: f64,
+    patch: Patch,
+    voices: Vec<Voice>,
+    controls: Controls,
+    keys: Keys,
+    bend: f64,
+    mod_wheel: f64,
+    sustain: bool,
+    age: u64,
+    /// Samples rendered since the engine was built: control periods start where it is a
+    /// multiple of [`CONTROL_PERIOD`].
+    sample_index: u64,
+}
+
+impl Engine {
+    /// An engine at `fs_hz` with [`MAX_VOICES`] voices built, `patch.voices` of them
+    /// playable. Allocates everything it will ever use.
+    pub fn new(patch: Patch, fs_hz: f64) -> Result<Self, VoiceError> {
+        let patch = patch.sanitized(&Patch::default());
+        let first = Voice::new(&patch, fs_hz, VOICE_SEED)?;
+        let voices = (0..MAX_VOICES as u64).map(|i| first.with_seed(VOICE_SEED + i)).collect();
+        Ok(Self {
+            fs_hz,
+            controls: Controls::new(&patch, fs_hz),
+            patch,
+            voices,
+            keys: Keys::new(),
+            bend: 0.0,
+            mod_wheel: 0.0,
+            sustain: false,
+            age: 0,
+            sample_index: 0,
+        })
+    }
+
+    /// The sample rate, Hz.
+    pub const fn sample_rate_hz(&self) -> f64 {
+        self.fs_hz
+    }
+
+    /// The patch in use (after sanitising).
+    pub const fn patch(&self) -> &Patch {
+        &self.patch
+    }
+
+    /// The voices (for inspection).
+    pub fn voices(&self) -> &[Voice] {
+        &self.voices
+    }
+
+    /// The delay the discrete-time processing adds between an event and its sound with
+    /// the patch in use, host samples, at low frequencies (see [`Voice::delay_samples`]).
+    /// It follows the patch's quality and tract.
+    pub fn delay_samples(&self) -> f64 {
+        // Every voice has the patch's quality and tract.
+        self.voices.first().map_or(0.0, Voice::delay_samples)
+    }
+
+    /// [`delay_samples`](Self::delay_samples) rounded to whole samples: the latency to
+    /// report to a host.
+    pub fn latency_samples(&self) -> u32 {
+        self.voices.first().map_or(0, Voice::latency_samples)
+    }
+
+    /// Number of voices sounding (not idle).
+    pub fn active_voices(&self) -> usize {
+        self.voices.iter().filter(|v| v.stage() != Stage::Idle).count()
+    }
+
+    /// Replaces the patch: the single place where a patch's values are checked (values
+    /// out of range or not finite are replaced by the last good ones). Continuous values
+    /// glide; model and tract changes crossfade; a change of voice mode hands the keys
+    /// held to the new mode. Never allocates.
+    pub fn set_patch(&mut self, patch: &Patch) {
+        let old = self.patch;
+        self.patch = patch.sanitized(&old);
+        if self.patch == old {
+            return;
+        }
+        let vowels_changed = (old.vowel_a, old.vowel_b) != (self.patch.vowel_a, self.patch.vowel_b);
+        let morph = self.controls.morph();
+        for v in &mut self.voices {
+            v.apply(&self.patch);
+            if vowels_changed {
+                // The tracts glide to the new vowels (the morph position glides in the
+                // control periods).
+                v.set_morph(self.patch.vowel_a, self.patch.vowel_b, morph);
+            }
+        }
+        if self.patch.mode != old.mode {
+            self.change_mode();
+        }
+        if self.patch.voices < MAX_VOICES {
+            for v in &mut self.voices[self.patch.voices..] {
+                v.note_off();
+            }
+        }
+    }
+
+    /// After a change of voice mode: every voice but the one that goes on is released.
+    /// In mono and legato voice 0 goes on with the newest key held (gliding from what it
+    /// sang, no new attack if it sounds); in poly the voices sounding keys still held go on, and
+    /// voice 0, which sang the single-voice modes' note, is released unless its key is
+    /// held.
+    fn change_mode(&mut self) {
+        if self.single_voice() {
+            for v in &mut self.voices[1..] {
+                v.note_off();
+            }
+            if let Some(held) = self.keys.newest() {
+                self.age += 1;
+                let patch = self.patch;
+                self.voices[0].note_on(held.key, held.velocity, &patch, self.age, true);
+            } else {
+                self.voices[0].note_off();
+            }
+        } else {
+            let keys = &self.keys;
+            for v in &mut self.voices {
+                if !v.key().is_some_and(|k| keys.is_held(k)) {
+                    v.note_off();
+                }
+            }
+        }
+    }
+
+    /// Applies one event.
+    pub fn handle(&mut self, event: Event) {
+        match event {
+            Event::NoteOn { key, velocity } if velocity > 0.0 => {
+                self.note_on(key & 0x7F, velocity.min(1.0));
+            }
+            Event::NoteOn { key, .. } | Event::NoteOff { key } => self.note_off(key & 0x7F),
+            Event::PitchBend(b) if b.is_finite() => self.bend = b.clamp(-1.0, 1.0),
+            Event::ModWheel(m) if m.is_finite() => self.mod_wheel = m.clamp(0.0, 1.0),
+            Event::PitchBend(_) | Event::ModWheel(_) => {}
+            Event::Sustain(down) => {
+                self.sustain = down;
+                if !down {
+                    self.release_sustained();
+                }
+            }
+            Event::AllNotesOff => {
+                self.keys.clear();
+                self.voices.iter_mut().for_each(Voice::note_off);
+            }
+            Event::AllSoundOff => {
+                self.keys.clear();
+                self.voices.iter_mut().for_each(Voice::kill);
+            }
+            Event::ResetControllers => {
+                self.bend = 0.0;
+                self.mod_wheel = 0.0;
+                self.handle(Event::Sustain(false));
+            }
+        }
+    }
+
+    fn single_voice(&self) -> bool {
+        self.patch.mode != VoiceMode::Poly
+    }
+
+    fn note_on(&mut self, key: u8, velocity: f64) {
+        self.age += 1;
+        let legato = self.patch.mode == VoiceMode::Legato && self.keys.newest().is_some();
+        self.keys.press(key, velocity);
+        let patch = self.patch;
+        if self.single_voice() {
+            self.voices[0].note_on(key, velocity, &patch, self.age, legato);
+            return;
+        }
+        let index = pick_voice(&self.voices[..patch.voices], key);
+        self.voices[index].note_on(key, velocity, &patch, self.age, false);
+    }
+
+    fn note_off(&mut self, key: u8) {
+        self.keys.release(key);
+        if self.single_voice() {
+            if self.voices[0].key() == Some(key) {
+                if let Some(previous) = self.keys.newest() {
+                    // Back to the newest key still held, at its own velocity, gliding in
+                    // legato.
+                    let patch = self.patch;
+                    let glide = patch.mode == VoiceMode::Legato;
+                    self.age += 1;
+                    self.voices[0].note_on(
+                        previous.key,
+                        previous.velocity,
+                        &patch,
+                        self.age,
+                        glide,
+                    );
+                } else if self.sustain {
+                    self.keys.sustain(key);
+                } else {
+                    self.voices[0].note_off();
+                }
+            }
+            return;
+        }
+        if self.sustain {
+            self.keys.sustain(key);
+            return;
+        }
+        for v in self.voices.iter_mut().filter(|v| v.key() == Some(key)) {
+            if matches!(v.stage(), Stage::Attack | Stage::Sustain) {
+                v.note_off();
+            }
+        }
+    }
+
+    fn release_sustained(&mut self) {
+        for key in 0..128u8 {
+            if self.keys.take_sustained(key) && !self.keys.is_held(key) {
+                for v in self.voices.iter_mut().filter(|v| v.key() == Some(key)) {
+                    v.note_off();
+                }
+            }
+        }
+    }
+
+    /// One output sample, full scale = [`OUTPUT_FULL_SCALE_PA`] at the listener: what
+    /// [`process`](Self::process) writes for a block of one sample.
+    pub fn tick(&mut self) -> f64 {
+        let mut out = [0.0];
+        self.process(&mut out);
+        f64::from(out[0])
+    }
+
+    /// Fills `out` with the next samples. Never allocates, locks or panics.
+    ///
+    /// The block is rendered in pieces that end where a control period ends, up to four
+    /// voices at a time with their oversampled source steps interleaved: the voices'
+    /// state stays in cache for a whole piece, one voice's chain of RK4 stages runs while
+    /// another's waits on a division, and a sleeping voice is skipped once per piece
+    /// instead of being visited on every sample.
+    pub fn process(&mut self, out: &mut [f32]) {
+        self.process_observed(out, &mut ());
+    }
+
+    /// [`process`](Self::process), showing `observer` the glottis of the voice in focus
+    /// (see [`Observer`]) after each piece. The output is the same as without it.
+    pub fn process_observed<O: Observer>(&mut self, out: &mut [f32], observer: &mut O) {
+        let mut pos = 0;
+        while pos < out.len() {
+            let offset = (self.sample_index % CONTROL_PERIOD as u64) as usize;
+            if offset == 0 {
+                let period = self.controls.begin(&self.patch, self.bend, self.mod_wheel);
+                self.move_tracts(period);
+            }
+            let n = (CONTROL_PERIOD - offset).min(out.len() - pos);
+            self.render(&mut out[pos..pos + n], offset, observer);
+            pos += n;
+            self.sample_index += n as u64;
+        }
+    }
+
+    /// Gives every voice the vowel morph and tract length of a period that moves them.
+    fn move_tracts(&mut self, period: Period) {
+        if !period.moves_tract() {
+            return;
+        }
+        let p = &self.patch;
+        for v in &mut self.voices {
+            if let Some(morph) = period.morph {
+                v.set_morph(p.vowel_a, p.vowel_b, morph);
+            }
+            if let Some(length) = period.length_cm {
+                v.set_tract_length_cm(length);
+            }
+        }
+    }
+
+    /// Renders `out`, the samples `offset` onwards of the current control period.
+    fn render<O: Observer>(&mut self, out: &mut [f32], offset: usize, observer: &mut O) {
+        let n = out.len();
+        let mut controls = [(SILENT_CONTROLS, 1.0); CONTROL_PERIOD];
+        for (i, c) in controls[..n].iter_mut().enumerate() {
+            let fraction = (offset + i + 1) as f64 / CONTROL_PERIOD as f64;
+            *c = self.controls.sample(fraction, &self.patch);
+        }
+        let controls = &controls[..n];
+        let mut frames = [ScopeFrame::default(); CONTROL_PERIOD];
+        let p = &self.patch;
+        let focus = if O::ACTIVE { self.focus() } else { None };
+        let mut out_pa = [0.0; CONTROL_PERIOD];
+        // A sleeping voice stays asleep until an event, and events come between calls.
+        let mut awake: [Option<(usize, &mut Voice)>; MAX_VOICES] = [const { None }; _];
+        let mut n_awake = 0;
+        for (i, v) in self.voices.iter_mut().enumerate().filter(|(_, v)| !v.is_asleep()) {
+            awake[n_awake] = Some((i, v));
+            n_awake += 1;
+        }
+        for lanes in awake[..n_awake].chunks_mut(LANES) {
+            for (((c, _), o), f) in controls.iter().zip(&mut out_pa).zip(&mut frames) {
+                tick_lanes(lanes, p, c, o, |i, v| {
+                    if focus == Some(i) {
+                        *f = ScopeFrame::of(&v.glottal_state(), v.key().unwrap_or(0));
+                    }
+                });
+            }
+        }
+        for ((o, (_, gain)), y) in out.iter_mut().zip(controls).zip(out_pa) {
+            *o = output_sample(*gain, y) as f32;
+        }
+        if focus.is_some() {
+            observer.frames(&frames[..n]);
+        }
+    }
+
+    /// The voice in focus: the newest one not idle.
+    fn focus(&self) -> Option<usize> {
+        self.voices
+            .iter()
+            .enumerate()
+            .filter(|(_, v)| v.stage() != Stage::Idle && !v.is_asleep())
+            .max_by_key(|(_, v)| v.age())
+            .map(|(i, _)| i)
+    }
+}
+
+/// Placeholder controls of a sample not rendered.
+const SILENT_CONTROLS: VoiceControls = VoiceControls {
+    glottis: crate::glottis::GlottisParams::fig3(),
+    threshold_pa: 0.0,
+    bend_semitones: 0.0,
+    mod_depth_cents: 0.0,
+    breathiness: 0.0,
+    vibrato_rate_hz: 0.0,
+    vibrato_depth_cents: 0.0,
+};
+
+/// The engine's output for the voices' sum `out_pa` at `gain`: full scale is
+/// [`OUTPUT_FULL_SCALE_PA`], limited to ±[`OUTPUT_LIMIT`].
+#[inline]
+fn output_sample(gain: f64, out_pa: f64) -> f64 {
+    (gain * out_pa / OUTPUT_FULL_SCALE_PA).clamp(-OUTPUT_LIMIT, OUTPUT_LIMIT)
+}
+
+/// Voices whose source steps [`Engine::process`] interleaves.
+const LANES: usize = 4;
+
+/// One sample of up to [`LANES`] voices, each `(index, voice)`, added to `out_pa` in the
+/// order given; `seen` is shown each voice after its sample.
+///
+/// Each voice's sample is what [`Voice::tick`] computes, in the same order, so the output
+/// is the same bit for bit; only the voices' oversampled source steps are interleaved, step
+/// by step, so that the processor works on several independent chains of arithmetic at
+/// once instead of waiting on one voice's divisions.
+#[inline]
+fn tick_lanes(
+    lanes: &mut [Option<(usize, &mut Voice)>],
+    p: &Patch,
+    c: &VoiceControls,
+    out_pa: &mut f64,
+    mut seen: impl FnMut(usize, &Voice),
+) {
+    let mut begun = [Begun::Done(0.0); LANES];
+    for (lane, b) in lanes.iter_mut().zip(&mut begun) {
+        if let Some((_, v)) = lane {
+            *b = v.begin_tick(p, c);
+        }
+    }
+    // Each voice takes its own number of steps (a sample whose fold ran away has none
+    // left); a step of a voice that is done is nothing.
+    let steps = begun.iter().map(Begun::steps_left).max().unwrap_or(0);
+    for _ in 0..steps {
+        for (lane, b) in lanes.iter_mut().zip(&mut begun) {
+            if let Some((_, v)) = lane {
+                v.substep(b);
+            }
+        }
+    }
+    for (lane, b) in lanes.iter_mut().zip(&mut begun) {
+        if let Some((i, v)) = lane {
+            *out_pa += v.end_tick(b);
+            seen(*i, v);
+        }
+    }
+}

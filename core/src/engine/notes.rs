@@ -1,0 +1,122 @@
+//! The keys held down and the choice of a voice for a new note.
+
+use crate::voice::{Stage, Voice};
+
+/// Keys remembered for mono and legato (last-note priority).
+const NOTE_STACK: usize = 16;
+
+/// A key held down, with its velocity (a legato return to it keeps its level).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) struct Held {
+    /// MIDI key.
+    pub key: u8,
+    /// 0–1.
+    pub velocity: f64,
+}
+
+/// The keys held down, oldest first, in every voice mode (a change of mode needs them),
+/// and the keys released while the sustain pedal was down.
+#[derive(Clone, Debug)]
+pub(super) struct Keys {
+    held: [Held; NOTE_STACK],
+    len: usize,
+    /// Keys released while the pedal was down.
+    sustained: [bool; 128],
+}
+
+impl Keys {
+    pub(super) const fn new() -> Self {
+        Self { held: [Held { key: 0, velocity: 0.0 }; NOTE_STACK], len: 0, sustained: [false; 128] }
+    }
+
+    /// `key` goes down (again): it becomes the newest; the oldest falls off a full stack.
+    pub(super) fn press(&mut self, key: u8, velocity: f64) {
+        self.release(key);
+        self.sustained[usize::from(key)] = false;
+        if self.len == NOTE_STACK {
+            self.held.copy_within(1.., 0);
+            self.len -= 1;
+        }
+        self.held[self.len] = Held { key, velocity };
+        self.len += 1;
+    }
+
+    /// `key` comes up.
+    pub(super) fn release(&mut self, key: u8) {
+        if let Some(i) = self.held[..self.len].iter().position(|h| h.key == key) {
+            self.held.copy_within(i + 1..self.len, i);
+            self.len -= 1;
+        }
+    }
+
+    /// The newest key held.
+    pub(super) fn newest(&self) -> Option<Held> {
+        self.len.checked_sub(1).map(|i| self.held[i])
+    }
+
+    /// Whether `key` is held.
+    pub(super) fn is_held(&self, key: u8) -> bool {
+        self.held[..self.len].iter().any(|h| h.key == key)
+    }
+
+    /// Marks `key` as released under the pedal.
+    pub(super) fn sustain(&mut self, key: u8) {
+        self.sustained[usize::from(key)] = true;
+    }
+
+    /// Takes the mark of `key` as released under the pedal.
+    pub(super) fn take_sustained(&mut self, key: u8) -> bool {
+        core::mem::take(&mut self.sustained[usize::from(key)])
+    }
+
+    /// No key held, none sustained.
+    pub(super) fn clear(&mut self) {
+        self.len = 0;
+        self.sustained = [false; 128];
+    }
+}
+
+/// The voice among `playable` for a new note on `key`: the one already on this key, else
+/// a free one, else the quietest releasing one, else the oldest.
+pub(super) fn pick_voice(playable: &[Voice], key: u8) -> usize {
+    let first = |pred: &dyn Fn(&Voice) -> bool| playable.iter().position(pred);
+    if let Some(i) = first(&|v| v.key() == Some(key) && v.stage() != Stage::Idle) {
+        return i;
+    }
+    if let Some(i) = first(&|v| v.stage() == Stage::Idle) {
+        return i;
+    }
+    let releasing = playable
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| v.stage() == Stage::Release)
+        .min_by(|a, b| a.1.level().total_cmp(&b.1.level()))
+        .map(|(i, _)| i);
+    releasing.unwrap_or_else(|| {
+        playable.iter().enumerate().min_by_key(|(_, v)| v.age()).map_or(0, |(i, _)| i)
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn keys_keep_their_order_and_velocity() {
+        let mut k = Keys::new();
+        k.press(60, 0.3);
+        k.press(64, 1.0);
+        k.press(60, 0.5);
+        assert_eq!(k.newest(), Some(Held { key: 60, velocity: 0.5 }));
+        k.release(60);
+        assert_eq!(k.newest(), Some(Held { key: 64, velocity: 1.0 }));
+        assert!(!k.is_held(60));
+        for key in 0..40 {
+            k.press(key, 0.1);
+        }
+        assert_eq!(k.newest().unwrap().key, 39);
+        assert!(k.is_held(24) && !k.is_held(23));
+        k.clear();
+        assert_eq!(k.newest(), None);
+    }
+}

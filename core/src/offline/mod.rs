@@ -1,0 +1,9 @@
+//! Offline code: measurements, the paper's cases, simulations and preset files. It
+//! allocates freely and never runs in the audio callback; the real-time parts (the
+//! glottis, the tracts, the voice, the engine and their signal processing) never use it.
+
+pub mod analysis;
+pub mod formant_measure;
+pub mod paper;
+pub mod preset;
+pub mod simulate;
