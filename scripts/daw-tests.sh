@@ -1,0 +1,64 @@
+#!/usr/bin/env bash
+# Tests the VST3 in a real DAW: Ardour 7 (Debian's `ardour`), headless, through its Lua
+# session tool `ardour7-lua` on the "None (Dummy)" audio backend:
+#   1. Ardour's own scanner indexes the bundle (as Ardour does before it loads a plugin);
+#   2. tests/ardour/record.lua: a new session, Fulcrum on a MIDI track, note 57 (220 Hz)
+#      played live from Ardour's virtual keyboard and recorded, the session saved, the
+#      take exported;
+#   3. tests/ardour/reopen.lua: the saved session reopened and its take exported again;
+#   4. tests/ardour (a small Rust checker over fulcrum-core's pitch analysis): in both
+#      exports the note is within 5 cents of 220 Hz at every moment of its sustain and
+#      silent from 0.5 s after its release.
+# The bundle is the debug one with `assert_process_allocs`, as for the plugin tests: an
+# allocation in process() aborts Ardour and fails the test.
+# Needs (Debian): ardour, installed without its recommends by scripts/setup.
+# Ardour's configuration, plugin cache and the sessions stay under
+# "${CARGO_TARGET_DIR:-target}/daw-tests/" (the exports and logs too).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+target="${CARGO_TARGET_DIR:-$PWD/target}"
+export CARGO_TARGET_DIR="$target"
+out="$target/daw-tests"
+rm -rf "$out"
+mkdir -p "$out/home/.vst3" "$out/exports"
+command -v ardour7-lua >/dev/null || { echo "ardour7-lua missing: run scripts/setup" >&2; exit 1; }
+
+echo "== bundle (debug, assert_process_allocs)"
+cargo xtask bundle fulcrum-plugin --features assert_process_allocs
+cp -a "$target/bundled/Fulcrum.vst3" "$out/home/.vst3/"
+
+# Ardour's settings and plugin cache in a home of the test's own (~/.vst3 is on its
+# VST3 path).
+home="$out/home"
+ardour_env=(env HOME="$home" XDG_CONFIG_HOME="$home/.config" XDG_CACHE_HOME="$home/.cache")
+bundle="$home/.vst3/Fulcrum.vst3"
+
+echo "== Ardour's VST3 scanner"
+# Ardour takes its cache entry as stale unless the plugin's library in the bundle is older
+# than the entry in whole seconds (and then it silently does not find the plugin): date
+# the copy a few seconds back.
+find "$bundle" -exec touch -d "@$(($(date +%s) - 5))" {} +
+"${ardour_env[@]}" LD_LIBRARY_PATH=/usr/lib/ardour7 /usr/lib/ardour7/ardour-vst3-scanner -f "$bundle" \
+  >"$out/scan.log" 2>&1 || { cat "$out/scan.log"; echo "the scanner rejects Fulcrum.vst3" >&2; exit 1; }
+ls "$home"/.cache/ardour7/vst/*.v3i >/dev/null 2>&1 || { cat "$out/scan.log"; exit 1; }
+
+run_lua() {
+  local name=$1
+  shift
+  if ! timeout 300 "${ardour_env[@]}" ardour7-lua "tests/ardour/$name.lua" "$@" >"$out/$name.log" 2>&1; then
+    cat "$out/$name.log"
+    echo "tests/ardour/$name.lua failed (log: $out/$name.log)" >&2
+    exit 1
+  fi
+  grep -v "^\[WARNING\]" "$out/$name.log" || true
+}
+
+echo "== record, save and export (tests/ardour/record.lua)"
+run_lua record "$out/session" "$out/exports" "$PWD/tests/ardour"
+echo "== reopen and export (tests/ardour/reopen.lua)"
+run_lua reopen "$out/session" "$out/exports" "$PWD/tests/ardour"
+
+echo "== check the exports"
+CARGO_TARGET_DIR="$target/ardour-check" \
+  cargo run --quiet --manifest-path tests/ardour/Cargo.toml -- "$out/exports" live reopened
+echo "DAW tests passed"
