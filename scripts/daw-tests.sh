@@ -32,6 +32,8 @@ cp -a "$target/bundled/Fulcrum.vst3" "$out/home/.vst3/"
 home="$out/home"
 ardour_env=(env HOME="$home" XDG_CONFIG_HOME="$home/.config" XDG_CACHE_HOME="$home/.cache")
 bundle="$home/.vst3/Fulcrum.vst3"
+mkdir -p "$home/.config/ardour7/export"
+cp tests/ardour/export/fulcrum-test.* "$home/.config/ardour7/export/"
 
 echo "== Ardour's VST3 scanner"
 # Ardour takes its cache entry as stale unless the plugin's library in the bundle is older
@@ -42,15 +44,33 @@ find "$bundle" -exec touch -d "@$(($(date +%s) - 5))" {} +
   >"$out/scan.log" 2>&1 || { cat "$out/scan.log"; echo "the scanner rejects Fulcrum.vst3" >&2; exit 1; }
 ls "$home"/.cache/ardour7/vst/*.v3i >/dev/null 2>&1 || { cat "$out/scan.log"; exit 1; }
 
+# Runs a session script. Ardour 7.3 itself aborts now and then in these headless runs
+# (heap corruption in its export or teardown, about one script in twenty here; see
+# RELIABILITY.md): a script that Ardour kills with a signal runs again, up to three times
+# in all, each abort reported. A script that fails, or an export that fails the check,
+# is never run again.
 run_lua() {
-  local name=$1
+  local name=$1 attempt rc
   shift
-  if ! timeout 300 "${ardour_env[@]}" ardour7-lua "tests/ardour/$name.lua" "$@" >"$out/$name.log" 2>&1; then
+  for attempt in 1 2 3; do
+    rc=0
+    # record.lua makes the session: a new attempt starts without the last one's.
+    if [ "$name" = record ]; then rm -rf "$out/session"; fi
+    timeout 300 "${ardour_env[@]}" ardour7-lua "tests/ardour/$name.lua" "$@" \
+      >"$out/$name.log" 2>&1 || rc=$?
+    if [ "$rc" -gt 128 ] && [ "$attempt" -lt 3 ]; then
+      cp "$out/$name.log" "$out/$name.abort$attempt.log"
+      echo "Ardour aborted (exit $rc) in $name.lua: $(tail -n 1 "$out/$name.log"); running it again"
+      continue
+    fi
+    break
+  done
+  if [ "$rc" -ne 0 ]; then
     cat "$out/$name.log"
-    echo "tests/ardour/$name.lua failed (log: $out/$name.log)" >&2
+    echo "tests/ardour/$name.lua failed (exit $rc, log: $out/$name.log)" >&2
     exit 1
   fi
-  grep -v "^\[WARNING\]" "$out/$name.log" || true
+  grep -v "^\[WARNING\]\|^\[ERROR\]: Ignored format\|call slot\|call-slot" "$out/$name.log" || true
 }
 
 echo "== record, save and export (tests/ardour/record.lua)"

@@ -107,5 +107,4 @@ f:close()
 print(string.format("recorded: key %d from %.3f s to %.3f s", got_key, on_s, off_s))
 
 if Session:save_state("", false, false, false, false, false) ~= 0 then fail("cannot save") end
-common.export("live", out_dir, 5.0)
-close_session()
+common.export_and_exit("live", out_dir, 5.0)

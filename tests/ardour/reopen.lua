@@ -14,5 +14,4 @@ do
   end
 end
 collectgarbage()
-common.export("reopened", out_dir, 5.0)
-close_session()
+common.export_and_exit("reopened", out_dir, 5.0)

@@ -92,18 +92,19 @@ fn check(x: &[f64], fs_hz: f64, note: &Note) -> Result<String, String> {
             f.map_or(f64::INFINITY, |f| cents(f, target_hz))
         })
         .collect();
-    let whole = pitch_hz(sustain, fs_hz, 100.0, 1000.0).unwrap_or(f64::NAN);
     let (lowest, highest) =
         errors.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &e| (l.min(e), h.max(e)));
+    let mut sorted = errors.clone();
+    sorted.sort_by(f64::total_cmp);
+    let median = sorted[sorted.len() / 2];
     let window = at(0.01);
     let tail = &x[at(note.off_s + SILENT_AFTER_S)..];
     let loudest_tail = tail.chunks(window).map(rms).fold(0.0, f64::max);
     let report = format!(
-        "{whole:.3} Hz ({:+.2} cents from {target_hz:.2} Hz); {} frames of {:.0} ms from \
-         {lowest:+.2} to {highest:+.2} cents; sustain RMS {sustain_rms:.4}; loudest 10 ms \
+        "{} pitch frames of {:.0} ms from {lowest:+.2} to {highest:+.2} cents (median \
+         {median:+.2}) from {target_hz:.2} Hz; sustain RMS {sustain_rms:.4}; loudest 10 ms \
          from {SILENT_AFTER_S} s after the release: {loudest_tail:.2e} ({:.1} dB under the \
          sustain)",
-        cents(whole, target_hz),
         errors.len(),
         FRAME_S * 1e3,
         20.0 * (sustain_rms / loudest_tail.max(1e-12)).log10(),
