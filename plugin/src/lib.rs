@@ -8,6 +8,7 @@
 // has none.
 #![allow(unsafe_code)]
 
+pub mod controllers;
 mod editor;
 pub mod monitor;
 pub mod params;
@@ -77,7 +78,6 @@ impl Fulcrum {
 
 /// The engine's event for a note event, if it has one.
 fn engine_event(event: &PluginNoteEvent<Fulcrum>) -> Option<Event> {
-    use control_change::{ALL_NOTES_OFF, ALL_SOUND_OFF, DAMPER_PEDAL, MODULATION_MSB};
     Some(match *event {
         NoteEvent::NoteOn { key, velocity, .. } => match key.number() {
             Some(key) => Event::NoteOn { key, velocity: f64::from(velocity) },
@@ -88,13 +88,7 @@ fn engine_event(event: &PluginNoteEvent<Fulcrum>) -> Option<Event> {
             None => Event::AllNotesOff,
         },
         NoteEvent::MidiPitchBend { value, .. } => Event::PitchBend(f64::from(value) * 2.0 - 1.0),
-        NoteEvent::MidiCC { cc, value, .. } => match cc {
-            MODULATION_MSB => Event::ModWheel(f64::from(value)),
-            DAMPER_PEDAL => Event::Sustain(value >= 0.5),
-            ALL_NOTES_OFF => Event::AllNotesOff,
-            ALL_SOUND_OFF => Event::AllSoundOff,
-            _ => return None,
-        },
+        NoteEvent::MidiCC { cc, value, .. } => return controllers::controller_event(cc, value),
         _ => return None,
     })
 }

@@ -191,6 +191,28 @@ fn pitch_bend_mod_wheel_and_sustain_pedal_work() {
     assert!(held > 1e-3 && after < 1e-4, "held {held}, after {after}");
 }
 
+/// The damper pedal as MIDI 1.0 has it: 0–63 up, 64–127 down; and Reset All Controllers
+/// (CC 121, which Ardour sends when its transport stops) lifts it.
+#[test]
+fn the_pedal_is_down_from_64_of_127_and_reset_all_controllers_lifts_it() {
+    let mut p = plugin();
+    // Peak level from 0.5 s after the key is released (at 0.3 s).
+    let mut after_release = |pedal: [u8; 3], later: Option<[u8; 3]>| {
+        let mut events =
+            vec![(0, Ev::Midi(pedal)), (0, Ev::On(57, 1.0)), (frames(0.3), Ev::Off(57))];
+        events.extend(later.map(|m| (frames(0.3), Ev::Midi(m))));
+        let out = p.render(frames(1.2), &events).unwrap();
+        peak(&out[frames(0.8)..])
+    };
+    let at_63 = after_release([0xB0, 64, 63], None);
+    let at_64 = after_release([0xB0, 64, 64], None);
+    let reset = after_release([0xB0, 64, 127], Some([0xB0, 121, 0]));
+    println!("peak after the release: pedal at 63 {at_63:e}, at 64 {at_64:e}, reset {reset:e}");
+    assert!(at_63 < 1e-4, "the pedal at 63 holds the note: {at_63}");
+    assert!(at_64 > 1e-2, "the pedal at 64 does not hold the note: {at_64}");
+    assert!(reset < 1e-4, "Reset All Controllers leaves the pedal down: {reset}");
+}
+
 fn rms_diff(a: &[f32], b: &[f32]) -> f64 {
     let d: Vec<f32> = a.iter().zip(b).map(|(x, y)| x - y).collect();
     rms(&d)
