@@ -124,27 +124,21 @@ report_no_window() {
 }
 
 echo "== the editor under Xvfb, played from the computer keyboard"
+started=$SECONDS
 "$app" -b dummy >"$out/standalone-editor.log" 2>&1 &
 app_pid=$!
 pids+=($app_pid)
 # The first start of a fresh debug build on a loaded 2-core machine once took over 30 s.
-# About one CI run in five on this kind of machine, the window had not appeared after
-# 120 s (with an empty log; not reproduced in dozens of starts under load): the state of
-# the app and of the X server is reported, and the app is started once more. A second
-# start without a window fails.
-if ! wait_for "xdotool search --name Fulcrum" 120; then
-  report_no_window 120
-  kill "$app_pid" 2>/dev/null || true
-  wait "$app_pid" 2>/dev/null || true
-  echo "WARNING: starting the editor once more (see above)" >&2
-  "$app" -b dummy >"$out/standalone-editor-2.log" 2>&1 &
-  app_pid=$!
-  pids+=($app_pid)
-  if ! wait_for "xdotool search --name Fulcrum" 120; then
-    report_no_window 120
-    echo "FAIL: the editor's window did not appear, twice" >&2
-    exit 1
-  fi
+# Xvfb runs without -noreset on purpose: it resets whenever its last client leaves (the
+# JACK stage's app, each xdotool poll), which is what once kept the window from appearing
+# (RELIABILITY.md); the app has to cope with it. An app that cannot open its window says
+# why on stderr and exits with status 1, and the test fails at once.
+window_or_exit="xdotool search --name Fulcrum || ! kill -0 $app_pid"
+if ! wait_for "$window_or_exit" 120 || ! xdotool search --name Fulcrum >/dev/null 2>&1; then
+  report_no_window $((SECONDS - started))
+  echo "FAIL: the editor's window did not appear; the app's log:" >&2
+  tail -20 "$out/standalone-editor.log" >&2 || true
+  exit 1
 fi
 window="$(xdotool search --name Fulcrum | head -1)"
 xdotool windowmove "$window" 0 0 || true
