@@ -9,7 +9,7 @@
 use std::path::Path;
 use std::process::ExitCode;
 
-use fulcrum_core::analysis::pitch_hz;
+use fulcrum_core::offline::analysis::pitch_hz;
 
 /// Largest pitch error allowed at any moment of the sustain, cents.
 const MAX_ERROR_CENTS: f64 = 5.0;
