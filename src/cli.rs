@@ -10,7 +10,7 @@ use fulcrum_core::voice::Patch;
 use fulcrum_core::vowel::{self, Vowel};
 use fulcrum_core::{GlottisParams, Model};
 
-use crate::{bench_plot, demo, figures, render};
+use crate::{bench_plot, demo, figures, render, tune_vowels};
 
 /// Fulcrum: a vocal synthesizer whose sound comes from a seesaw one-mass model of the
 /// vocal folds.
@@ -36,6 +36,17 @@ enum Command {
     Vowels,
     /// List the factory presets.
     Presets,
+    /// Tune the MRI area functions to the formant targets of men, women and children and
+    /// write the shipped table of tuned shapes.
+    TuneVowels {
+        /// The table to write (replaced whole, never half-written).
+        #[arg(
+            long,
+            value_name = "FILE.csv",
+            default_value = "assets/vowels/tuned-area-functions.csv"
+        )]
+        out: PathBuf,
+    },
     /// Render the built-in demo into a directory and list what was made.
     Demo {
         /// Output directory (created if missing).
@@ -258,6 +269,7 @@ pub fn run(cli: Cli) -> Result<(), String> {
             Ok(())
         }
         Command::Demo { out } => demo::run(&out),
+        Command::TuneVowels { out } => tune_vowels::run(&out),
         Command::PlotBench { csv, out } => bench_plot::run(&csv, &out),
     }
 }

@@ -9,6 +9,7 @@ mod cli;
 mod demo;
 mod figures;
 mod render;
+mod tune_vowels;
 
 use std::process::ExitCode;
 

@@ -105,7 +105,7 @@ pub fn resonances_hz(
 }
 
 /// The minimum reached walking away from a peak while the curve keeps falling.
-trait TakeWhileMin {
+pub(crate) trait TakeWhileMin {
     fn take_while_min(self) -> f64;
 }
 

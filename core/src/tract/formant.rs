@@ -282,19 +282,25 @@ impl FormantFilter {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::vowel::{Vowel, VowelData};
+    use crate::vowel::{Speaker, Vowel, VowelData};
 
     #[test]
     fn table_bandwidths_are_the_hawks_miller_formula() {
         let d = VowelData::builtin().unwrap();
-        for v in Vowel::ALL {
-            let t = d.formants(v);
+        // Each group at its F0: the formula's reference for the men, Peterson & Barney's
+        // mean F0 for the women and the children.
+        let groups = [(Speaker::Man, HAWKS_MILLER_REFERENCE_F0_HZ), (Speaker::Woman, 223.0)];
+        for ((speaker, f0), v) in groups
+            .into_iter()
+            .chain([(Speaker::Child, 264.0)])
+            .flat_map(|g| Vowel::ALL.map(|v| (g, v)))
+        {
+            let t = d.speaker_formants(speaker, v);
             for k in 0..3 {
-                let b =
-                    hawks_miller_bandwidth_hz(t.frequencies_hz[k], HAWKS_MILLER_REFERENCE_F0_HZ);
+                let b = hawks_miller_bandwidth_hz(t.frequencies_hz[k], f0);
                 assert!(
                     (b - t.bandwidths_hz[k]).abs() <= 0.05 + 1e-9,
-                    "{v} B{}: {b} vs {}",
+                    "{speaker} {v} B{}: {b} vs {}",
                     k + 1,
                     t.bandwidths_hz[k]
                 );

@@ -51,6 +51,7 @@
 
 mod formant;
 mod radiation;
+mod response;
 mod tube;
 
 pub use formant::{

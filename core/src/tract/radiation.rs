@@ -124,6 +124,11 @@ impl LipReflection {
         self.a1 = d1 / d0;
     }
 
+    /// `(b0, b1, a1)` of `R(z) = (b0 + b1·z⁻¹)/(1 + a1·z⁻¹)`.
+    pub(crate) const fn coefficients(&self) -> (f64, f64, f64) {
+        (self.b0, self.b1, self.a1)
+    }
+
     /// The reflected wave for the arriving wave `x`.
     #[inline]
     pub(crate) fn tick(&mut self, x: f64) -> f64 {

@@ -3,6 +3,7 @@
 //! how it stays independent of the sample rate.
 
 use super::radiation::{Differentiator, LipModel, LipReflection, Radiation};
+use super::response::TubeView;
 use super::{SMOOTHING_TIME_S, TractError, check_rate, smoothing_coefficient};
 use crate::dsp::Decimator;
 use crate::vowel::{AreaFunction, mean_section_log_area};
@@ -552,6 +553,32 @@ impl Tube {
             self.rate_hz,
             self.params.speed_of_sound_m_per_s,
         );
+    }
+}
+
+impl Tube {
+    /// Its present coefficients, for the frequency-domain model of `tract::response`.
+    pub(crate) fn view(&self) -> TubeView<'_> {
+        let n = self.n;
+        TubeView {
+            k: &self.k[..n],
+            t: &self.t[..n],
+            frac: self.frac,
+            loss_gain: self.loss_gain,
+            glottal_reflection: self.params.glottal_reflection,
+            inject: self.inject,
+            inv_sqrt_z_last: self.inv_sqrt_z_last,
+            lips: match self.params.lips {
+                LipModel::Open => (-1.0, 0.0, 0.0),
+                LipModel::Radiation => self.lips.coefficients(),
+            },
+            rate_hz: self.rate_hz,
+            factor: self.factor,
+            decimator: self
+                .decimator
+                .as_ref()
+                .map_or_else(Vec::new, |d| d.impulse_response().collect()),
+        }
     }
 }
 

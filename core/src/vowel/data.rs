@@ -1,7 +1,7 @@
 //! Parsing of the vowel tables in `assets/vowels/`, embedded in the crate at build time
 //! and parsed once, on first use, never in the audio path.
 
-use super::Vowel;
+use super::{Speaker, Vowel};
 use core::fmt;
 use std::sync::OnceLock;
 
@@ -11,10 +11,24 @@ const AREA_FUNCTIONS_CSV: &str = include_str!("../../../assets/vowels/area-funct
 /// Formant targets, `assets/vowels/formants.csv`.
 const FORMANTS_CSV: &str = include_str!("../../../assets/vowels/formants.csv");
 
+/// Area functions tuned to the formant targets, `assets/vowels/tuned-area-functions.csv`
+/// (written by `fulcrum tune-vowels`, see [`super::tune`]).
+pub(super) const TUNED_CSV: &str = include_str!("../../../assets/vowels/tuned-area-functions.csv");
+
+/// What each voice's tuned shapes are, by [`Speaker::index`].
+const TUNED_SOURCES: [&str; 3] = [
+    "Story (2008) and Story, Titze & Hoffman (1996) MRI shapes, tuned to Peterson & Barney \
+     (1952) men",
+    "Story (2008) and Story, Titze & Hoffman (1996) MRI shapes, tuned to Peterson & Barney \
+     (1952) women",
+    "Story (2008) and Story, Titze & Hoffman (1996) MRI shapes, tuned to Peterson & Barney \
+     (1952) children",
+];
+
 /// Citation of the formant table (frequencies and bandwidths).
 pub(super) const FORMANT_SOURCE: &str = "Peterson & Barney (1952), J. Acoust. Soc. Am. 24(2), \
-     175-184, Table II (men); bandwidths from Hawks & Miller (1995), J. Acoust. Soc. Am. \
-     97(2), 1343-1344, eq. (1) at F0 = 132 Hz";
+     175-184, Table II (men, women, children); bandwidths from Hawks & Miller (1995), J. \
+     Acoust. Soc. Am. 97(2), 1343-1344, eq. (1) at F0 = 132, 223 and 264 Hz";
 
 /// Plausible cross-sectional areas of a vocal tract section, m² (0.01–20 cm²). MRI area
 /// functions lie within 0.1–10 cm² (Story, Titze & Hoffman 1996); anything outside this
@@ -128,7 +142,32 @@ impl std::error::Error for DataError {}
 #[derive(Clone, Debug, PartialEq)]
 pub struct VowelData {
     areas: Vec<AreaFunction>,
-    formants: Vec<FormantTarget>,
+    formants: [Vec<FormantTarget>; 3],
+}
+
+/// The tuned shapes of every voice, `assets/vowels/tuned-area-functions.csv`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TunedShapes {
+    shapes: [Vec<AreaFunction>; 3],
+}
+
+impl TunedShapes {
+    /// The shipped table, parsed on the first call.
+    pub fn builtin() -> Result<&'static Self, DataError> {
+        static DATA: OnceLock<Result<TunedShapes, DataError>> = OnceLock::new();
+        DATA.get_or_init(|| Self::parse(TUNED_CSV)).as_ref().map_err(Clone::clone)
+    }
+
+    /// Parses the text of a `tuned-area-functions.csv`.
+    pub fn parse(text: &'static str) -> Result<Self, DataError> {
+        Ok(Self { shapes: parse_tuned(text)? })
+    }
+
+    /// The shape of `vowel` tuned for `speaker`, at that voice's tract length
+    /// ([`AreaFunction::length_m`]).
+    pub fn area_function(&self, speaker: Speaker, vowel: Vowel) -> &AreaFunction {
+        &self.shapes[speaker.index()][vowel.index()]
+    }
 }
 
 impl VowelData {
@@ -151,14 +190,20 @@ impl VowelData {
         &self.areas[vowel.index()]
     }
 
-    /// The formant target of `vowel`.
+    /// The formant target of `vowel` for men (the targets of the MRI shapes' speaker).
     pub fn formants(&self, vowel: Vowel) -> &FormantTarget {
-        &self.formants[vowel.index()]
+        self.speaker_formants(Speaker::Man, vowel)
+    }
+
+    /// The formant target of `vowel` for `speaker`.
+    pub fn speaker_formants(&self, speaker: Speaker, vowel: Vowel) -> &FormantTarget {
+        &self.formants[speaker.index()][vowel.index()]
     }
 }
 
 const AREA_FILE: &str = "assets/vowels/area-functions.csv";
 const FORMANT_FILE: &str = "assets/vowels/formants.csv";
+const TUNED_FILE: &str = "assets/vowels/tuned-area-functions.csv";
 
 fn err(file: &'static str, line: usize, message: impl Into<String>) -> DataError {
     DataError { file, line, message: message.into() }
@@ -223,6 +268,20 @@ fn all_seen(file: &'static str, seen: &[bool; 10]) -> Result<(), DataError> {
     }
 }
 
+/// A space-separated list of areas in cm², as m², each within [`AREA_RANGE_M2`].
+fn area_list(f: &'static str, line: usize, list: &str) -> Result<Vec<f64>, DataError> {
+    list.split_whitespace()
+        .map(|x| {
+            let a_m2 = number(f, line, x, "area")? * 1e-4;
+            if (AREA_RANGE_M2.0..=AREA_RANGE_M2.1).contains(&a_m2) {
+                Ok(a_m2)
+            } else {
+                Err(err(f, line, format!("area {x} cm² out of range")))
+            }
+        })
+        .collect()
+}
+
 fn parse_areas(text: &'static str) -> Result<Vec<AreaFunction>, DataError> {
     let f = AREA_FILE;
     let mut sources: Vec<(&str, &'static str)> = Vec::new();
@@ -250,14 +309,7 @@ fn parse_areas(text: &'static str) -> Result<Vec<AreaFunction>, DataError> {
         if !(SECTION_LENGTH_RANGE_M.0..=SECTION_LENGTH_RANGE_M.1).contains(&dl_m) {
             return Err(err(f, line, format!("section length {dl} cm out of range")));
         }
-        let mut a = Vec::new();
-        for x in list.split_whitespace() {
-            let a_m2 = number(f, line, x, "area")? * 1e-4;
-            if !(AREA_RANGE_M2.0..=AREA_RANGE_M2.1).contains(&a_m2) {
-                return Err(err(f, line, format!("area {x} cm² out of range")));
-            }
-            a.push(a_m2);
-        }
+        let a = area_list(f, line, list)?;
         if a.len() < 2 {
             return Err(err(f, line, "fewer than two sections"));
         }
@@ -267,23 +319,25 @@ fn parse_areas(text: &'static str) -> Result<Vec<AreaFunction>, DataError> {
     Ok(areas)
 }
 
-fn parse_formants(text: &'static str) -> Result<Vec<FormantTarget>, DataError> {
+fn parse_formants(text: &'static str) -> Result<[Vec<FormantTarget>; 3], DataError> {
     let f = FORMANT_FILE;
-    let mut seen = [false; 10];
+    let mut seen = [[false; 10]; 3];
     let blank = FormantTarget { frequencies_hz: [0.0; 3], bandwidths_hz: [0.0; 3] };
-    let mut out = vec![blank; 10];
-    for (line, fields) in rows(f, text, "name,ipa,word,f1_hz,f2_hz,f3_hz,b1_hz,b2_hz,b3_hz")? {
-        if fields.len() != 9 {
-            return Err(err(f, line, format!("expected 9 fields, found {}", fields.len())));
+    let mut out = [vec![blank; 10], vec![blank; 10], vec![blank; 10]];
+    let header = "voice,name,ipa,word,f1_hz,f2_hz,f3_hz,b1_hz,b2_hz,b3_hz";
+    for (line, fields) in rows(f, text, header)? {
+        if fields.len() != 10 {
+            return Err(err(f, line, format!("expected 10 fields, found {}", fields.len())));
         }
-        let v = row_vowel(f, line, fields[0], fields[1], &mut seen)?;
-        if fields[2] != v.example_word() {
-            return Err(err(f, line, format!("word `{}` for `{v}`", fields[2])));
+        let speaker = row_speaker(f, line, fields[0])?;
+        let v = row_vowel(f, line, fields[1], fields[2], &mut seen[speaker.index()])?;
+        if fields[3] != v.example_word() {
+            return Err(err(f, line, format!("word `{}` for `{v}`", fields[3])));
         }
         let mut t = blank;
         for k in 0..3 {
-            t.frequencies_hz[k] = number(f, line, fields[3 + k], "frequency")?;
-            t.bandwidths_hz[k] = number(f, line, fields[6 + k], "bandwidth")?;
+            t.frequencies_hz[k] = number(f, line, fields[4 + k], "frequency")?;
+            t.bandwidths_hz[k] = number(f, line, fields[7 + k], "bandwidth")?;
         }
         let ok = t.frequencies_hz.windows(2).all(|w| w[0] < w[1])
             && t.frequencies_hz.iter().all(|&x| (50.0..=6000.0).contains(&x))
@@ -291,9 +345,48 @@ fn parse_formants(text: &'static str) -> Result<Vec<FormantTarget>, DataError> {
         if !ok {
             return Err(err(f, line, "formants must rise within 50-6000 Hz, bandwidths 5-1000 Hz"));
         }
-        out[v.index()] = t;
+        out[speaker.index()][v.index()] = t;
     }
-    all_seen(f, &seen)?;
+    for s in &seen {
+        all_seen(f, s)?;
+    }
+    Ok(out)
+}
+
+fn row_speaker(file: &'static str, line: usize, name: &str) -> Result<Speaker, DataError> {
+    Speaker::from_name(name).ok_or_else(|| err(file, line, format!("unknown voice `{name}`")))
+}
+
+/// Parses the tuned shapes (the text of `tuned-area-functions.csv`): each voice lists
+/// each vowel once, 2 to [`crate::tract::MAX_SHAPE_SECTIONS`] areas within the tuner's
+/// bounds.
+fn parse_tuned(text: &'static str) -> Result<[Vec<AreaFunction>; 3], DataError> {
+    let f = TUNED_FILE;
+    let mut seen = [[false; 10]; 3];
+    let blank = AreaFunction::uniform(1e-4, 0.17, 1);
+    let mut out = [vec![blank.clone(); 10], vec![blank.clone(); 10], vec![blank; 10]];
+    for (line, fields) in rows(f, text, "voice,name,ipa,tract_length_cm,areas_cm2")? {
+        let [voice, name, ipa, length, list] = fields[..] else {
+            return Err(err(f, line, format!("expected 5 fields, found {}", fields.len())));
+        };
+        let speaker = row_speaker(f, line, voice)?;
+        let v = row_vowel(f, line, name, ipa, &mut seen[speaker.index()])?;
+        let length_m = number(f, line, length, "tract length")? / 100.0;
+        let a = area_list(f, line, list)?;
+        if !(2..=crate::tract::MAX_SHAPE_SECTIONS).contains(&a.len()) {
+            return Err(err(f, line, format!("{} sections", a.len())));
+        }
+        let section_length_m = length_m / a.len() as f64;
+        if !(SECTION_LENGTH_RANGE_M.0 * 0.5..=SECTION_LENGTH_RANGE_M.1).contains(&section_length_m)
+        {
+            return Err(err(f, line, format!("tract length {length} cm out of range")));
+        }
+        out[speaker.index()][v.index()] =
+            AreaFunction { source: TUNED_SOURCES[speaker.index()], section_length_m, areas_m2: a };
+    }
+    for s in &seen {
+        all_seen(f, s)?;
+    }
     Ok(out)
 }
 
@@ -325,7 +418,8 @@ mod tests {
         .unwrap_err();
         assert!(e.message.contains("out of range"), "{e}");
         let e = parse_formants(
-            "name,ipa,word,f1_hz,f2_hz,f3_hz,b1_hz,b2_hz,b3_hz\naa,ɑ,hod,730,1090,2440,40,42,87\n",
+            "voice,name,ipa,word,f1_hz,f2_hz,f3_hz,b1_hz,b2_hz,b3_hz\n\
+             man,aa,ɑ,hod,730,1090,2440,40,42,87\n",
         )
         .unwrap_err();
         assert!(e.message.contains("missing"), "{e}");

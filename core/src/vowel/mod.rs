@@ -3,9 +3,10 @@
 //! ([`FormantTarget`]), parsed from the plain-text tables in `assets/vowels/`.
 
 mod data;
+pub mod tune;
 
 pub(crate) use data::mean_section_log_area;
-pub use data::{AreaFunction, DataError, FormantTarget, VowelData};
+pub use data::{AreaFunction, DataError, FormantTarget, TunedShapes, VowelData};
 
 use core::fmt;
 
@@ -107,6 +108,49 @@ impl Vowel {
     /// The vowel with this ARPAbet name (lower case).
     pub fn from_name(name: &str) -> Option<Self> {
         Self::ALL.into_iter().find(|v| v.name() == name)
+    }
+}
+
+/// The three speaker groups of Peterson & Barney (1952): the target sets of the tuned
+/// shapes and of the formant filter.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub enum Speaker {
+    /// The 33 men (the MRI shapes' speaker is a man too).
+    #[default]
+    Man,
+    /// The 28 women.
+    Woman,
+    /// The 15 children.
+    Child,
+}
+
+impl Speaker {
+    /// All three, from the largest voice to the smallest.
+    pub const ALL: [Self; 3] = [Self::Man, Self::Woman, Self::Child];
+
+    /// Name, as on the command line and in the tables.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::Man => "man",
+            Self::Woman => "woman",
+            Self::Child => "child",
+        }
+    }
+
+    /// Position in [`Speaker::ALL`].
+    pub const fn index(self) -> usize {
+        self as usize
+    }
+
+    /// The speaker with this name.
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|s| s.name() == name)
+    }
+}
+
+impl fmt::Display for Speaker {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
     }
 }
 

@@ -1,0 +1,278 @@
+//! The tube's transfer function in the frequency domain, for analysis and the shape
+//! tuner (offline: never called in the audio path).
+//!
+//! It is computed from the very coefficients the time-domain [`Tube`] runs on: each
+//! junction's rotation, the per-step loss, the fractional delay at the glottis, the
+//! glottal reflection, the bilinear lip load, the linear interpolation that brings the
+//! host-rate flow to the internal rate and the decimator that brings the output back. So
+//! its peaks are the peaks of the tube's impulse response, without the impulse response:
+//! the formants of a shape cost a few thousand evaluations of a 2×2 chain of junctions,
+//! not half a second of simulation and an FFT.
+//!
+//! In the z-domain of the internal rate, with `F_j`, `B_j` the waves arriving at the lip
+//! and the glottis end of section `j` (the tube's `fwd` and `bwd`), a junction is
+//! `z·F_j = t_j·F_{j−1} − k_j·B_j` and `z·B_{j−1} = k_j·F_{j−1} + t_j·B_j`: solved for
+//! the right side, a chain matrix. The glottis end is
+//! `z·F_0 = g·D·(r_g·D·B_0 + s·U)` with `D = 1 − φ + φ·z⁻¹` (the fraction φ of a
+//! section), the lips `z·B_{n−1} = g·R(z)·F_{n−1}`, and the radiated pressure
+//! `G·(1 − z⁻¹)·(1 − R(z))·F_{n−1}/√Z_{n−1}`.
+
+use super::tube::Tube;
+use crate::formant_measure::TakeWhileMin;
+use core::f64::consts::PI;
+use core::ops::{Add, Div, Mul, Sub};
+
+/// A complex number, only what the chain needs.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Complex {
+    re: f64,
+    im: f64,
+}
+
+impl Complex {
+    const ONE: Self = Self { re: 1.0, im: 0.0 };
+    const ZERO: Self = Self { re: 0.0, im: 0.0 };
+
+    fn real(re: f64) -> Self {
+        Self { re, im: 0.0 }
+    }
+
+    fn unit(angle: f64) -> Self {
+        let (im, re) = angle.sin_cos();
+        Self { re, im }
+    }
+
+    fn scale(self, s: f64) -> Self {
+        Self { re: self.re * s, im: self.im * s }
+    }
+
+    fn norm(self) -> f64 {
+        self.re.hypot(self.im)
+    }
+}
+
+impl Add for Complex {
+    type Output = Self;
+    fn add(self, o: Self) -> Self {
+        Self { re: self.re + o.re, im: self.im + o.im }
+    }
+}
+
+impl Sub for Complex {
+    type Output = Self;
+    fn sub(self, o: Self) -> Self {
+        Self { re: self.re - o.re, im: self.im - o.im }
+    }
+}
+
+impl Mul for Complex {
+    type Output = Self;
+    fn mul(self, o: Self) -> Self {
+        Self { re: self.re * o.re - self.im * o.im, im: self.re * o.im + self.im * o.re }
+    }
+}
+
+impl Div for Complex {
+    type Output = Self;
+    fn div(self, o: Self) -> Self {
+        let d = o.re * o.re + o.im * o.im;
+        Self {
+            re: (self.re * o.re + self.im * o.im) / d,
+            im: (self.im * o.re - self.re * o.im) / d,
+        }
+    }
+}
+
+/// What the frequency-domain model reads from a [`Tube`]: its coefficients as they are.
+#[derive(Clone, Debug)]
+pub(crate) struct TubeView<'a> {
+    /// Reflection and transmission of junctions 1..n (index 0 unused), loss included.
+    pub k: &'a [f64],
+    pub t: &'a [f64],
+    /// Fraction of a section added at the glottis end.
+    pub frac: f64,
+    /// Per-step loss gain.
+    pub loss_gain: f64,
+    pub glottal_reflection: f64,
+    /// Gain from U to the wave leaving the glottis.
+    pub inject: f64,
+    pub inv_sqrt_z_last: f64,
+    /// The lip reflection `(b0 + b1·z⁻¹)/(1 + a1·z⁻¹)`.
+    pub lips: (f64, f64, f64),
+    /// Internal rate, Hz, and its multiple of the host rate.
+    pub rate_hz: f64,
+    pub factor: usize,
+    /// The decimator's impulse response at the internal rate (empty without one).
+    pub decimator: Vec<f64>,
+}
+
+impl TubeView<'_> {
+    /// The radiated pressure per unit of host-rate flow at `f_hz`, as a magnitude (Pa
+    /// per m³/s, up to the constant gain of the radiation, which does not move peaks).
+    fn magnitude(&self, f_hz: f64) -> f64 {
+        let w = 2.0 * PI * f_hz / self.rate_hz;
+        let z = Complex::unit(w);
+        let zi = Complex::unit(-w);
+        let n = self.k.len();
+        // Two solutions of the chain, for (F_0, B_0) = (1, 0) and (0, 1).
+        let mut a = (Complex::ONE, Complex::ZERO);
+        let mut b = (Complex::ZERO, Complex::ONE);
+        for j in 1..n {
+            let (kj, tj) = (self.k[j], self.t[j]);
+            let step = |(f, bw): (Complex, Complex)| {
+                let bw_next = (z * bw - f.scale(kj)).scale(1.0 / tj);
+                let f_next = (f.scale(tj) - bw_next.scale(kj)) * zi;
+                (f_next, bw_next)
+            };
+            a = step(a);
+            b = step(b);
+        }
+        let (b0, b1, a1) = self.lips;
+        let r = (Complex::real(b0) + zi.scale(b1)) / (Complex::ONE + zi.scale(a1));
+        let g = self.loss_gain;
+        let d = Complex::real(1.0 - self.frac) + zi.scale(self.frac);
+        // Glottis: z·F0 − g·rg·D²·B0 = g·D·s·U; lips: z·B_{n−1} − g·R·F_{n−1} = 0.
+        let m11 = z;
+        let m12 = (d * d).scale(-g * self.glottal_reflection);
+        let rhs = d.scale(g * self.inject);
+        let m21 = z * a.1 - r.scale(g) * a.0;
+        let m22 = z * b.1 - r.scale(g) * b.0;
+        let det = m11 * m22 - m12 * m21;
+        let f0 = rhs * m22 / det;
+        let bk0 = Complex::ZERO - rhs * m21 / det;
+        let f_last = f0 * a.0 + bk0 * b.0;
+        let radiated = (Complex::ONE - zi) * (Complex::ONE - r) * f_last;
+        let mut mag = radiated.norm() * self.inv_sqrt_z_last;
+        // Linear interpolation up from the host rate: a triangle of `factor` steps.
+        let m = self.factor as f64;
+        if self.factor > 1 {
+            let s = (0.5 * w).sin();
+            mag *= if s.abs() < 1e-12 { 1.0 } else { ((0.5 * m * w).sin() / (m * s)).powi(2) };
+            let mut h = Complex::ZERO;
+            let mut zk = Complex::ONE;
+            for &c in &self.decimator {
+                h = h + zk.scale(c);
+                zk = zk * zi;
+            }
+            mag *= h.norm();
+        }
+        mag
+    }
+
+    /// The level whose peaks are the formants: `20·log10(|P(f)|/f)`, the radiated
+    /// pressure divided by the frequency, as [`crate::formant_measure::resonances_hz`]
+    /// measures it (the resonances of U_lips/U_glottis).
+    fn level_db(&self, f_hz: f64) -> f64 {
+        20.0 * (self.magnitude(f_hz) / f_hz).max(1e-300).log10()
+    }
+}
+
+/// Grid of the peak search, Hz.
+const GRID_HZ: f64 = 2.0;
+/// How far above the searched band the level is still evaluated, Hz, for the
+/// prominence of a peak near its top.
+const PROMINENCE_WALK_HZ: f64 = 1000.0;
+/// Lowest frequency searched, Hz.
+const LOWEST_HZ: f64 = 60.0;
+
+/// The level of a peak above the lower of the minima on either side, dB, below which
+/// it is not a resonance: the 1 dB of the project's impulse-response measurement.
+pub const MIN_PROMINENCE_DB: f64 = 1.0;
+
+/// Refines a maximum of `level` bracketed by `[lo, hi]` by golden-section search.
+fn refine(level: impl Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
+    let g = 0.5 * (5f64.sqrt() - 1.0);
+    let (mut x1, mut x2) = (hi - g * (hi - lo), lo + g * (hi - lo));
+    let (mut l1, mut l2) = (level(x1), level(x2));
+    while hi - lo > 1e-3 {
+        if l1 > l2 {
+            hi = x2;
+            (x2, l2) = (x1, l1);
+            x1 = hi - g * (hi - lo);
+            l1 = level(x1);
+        } else {
+            lo = x1;
+            (x1, l1) = (x2, l2);
+            x2 = lo + g * (hi - lo);
+            l2 = level(x2);
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+impl Tube {
+    /// The tube's resonances below `max_hz` as its impulse response shows them (the
+    /// peaks of |P(f)|/f at least [`MIN_PROMINENCE_DB`] prominent), ascending, Hz, from
+    /// the frequency-domain model of its present coefficients (see the module docs of
+    /// `tract::response`). Offline: allocates.
+    pub fn resonances_hz(&self, max_hz: f64) -> Vec<f64> {
+        let view = self.view();
+        let top = max_hz.min(0.45 * self.sample_rate_hz());
+        let n = ((top - LOWEST_HZ) / GRID_HZ) as usize;
+        // The minimum right of a peak near the top may lie above it.
+        let beyond = (top + PROMINENCE_WALK_HZ).min(0.45 * self.sample_rate_hz());
+        let n_grid = ((beyond - LOWEST_HZ) / GRID_HZ) as usize;
+        let db: Vec<f64> =
+            (0..=n_grid).map(|i| view.level_db(LOWEST_HZ + i as f64 * GRID_HZ)).collect();
+        let mut out = Vec::new();
+        for i in 1..n.min(n_grid) {
+            if !(db[i] > db[i - 1] && db[i] >= db[i + 1]) {
+                continue;
+            }
+            let left = db[..i].iter().rev().take_while_min();
+            let right = db[i + 1..].iter().take_while_min();
+            if db[i] - left.max(right) < MIN_PROMINENCE_DB {
+                continue;
+            }
+            let f = LOWEST_HZ + i as f64 * GRID_HZ;
+            out.push(refine(|x| view.level_db(x), f - GRID_HZ, f + GRID_HZ));
+        }
+        out
+    }
+
+    /// The resonance nearest `near_hz` within `± span_hz`, Hz, if the level has a
+    /// maximum there: a local search for the tuner, which follows each formant as a
+    /// shape changes a little.
+    pub fn resonance_near_hz(&self, near_hz: f64, span_hz: f64) -> Option<f64> {
+        let view = self.view();
+        let f = refine(|x| view.level_db(x), near_hz - span_hz, near_hz + span_hz);
+        // A maximum at the edge of the bracket is no resonance inside it.
+        ((f - near_hz).abs() < span_hz - 0.01).then_some(f)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::{LipModel, TubeParams};
+    use super::*;
+    use crate::formant_measure::{impulse_response, resonances_hz};
+    use crate::vowel::{Vowel, VowelData};
+
+    /// The model's peaks are the impulse response's, for every MRI vowel at three rates
+    /// and both lip models, within 1e−4 (1.7e−5 measured; printed).
+    #[test]
+    fn the_model_finds_the_impulse_responses_peaks() {
+        let data = VowelData::builtin().unwrap();
+        let mut worst = 0.0f64;
+        for fs in [44_100.0, 48_000.0, 96_000.0] {
+            for lips in [LipModel::Radiation, LipModel::Open] {
+                for v in Vowel::ALL {
+                    let params = TubeParams { lips, ..TubeParams::default() };
+                    let mut tube = Tube::new(fs, params, data.area_function(v)).unwrap();
+                    let model = tube.resonances_hz(4000.0);
+                    let ir = impulse_response(|u| tube.tick(u), (0.5 * fs) as usize);
+                    let measured = resonances_hz(&ir, fs, 4000.0, true, MIN_PROMINENCE_DB);
+                    assert_eq!(model.len(), measured.len(), "{v} {fs}: {model:?} {measured:?}");
+                    for (a, b) in model.iter().zip(&measured) {
+                        worst = worst.max((a - b).abs() / b);
+                        assert!(
+                            (a - b).abs() < 1e-4 * b,
+                            "{v} {fs} {lips:?}: {model:?} {measured:?}"
+                        );
+                    }
+                }
+            }
+        }
+        println!("largest difference between model and impulse response: {:.2e}", worst);
+    }
+}
