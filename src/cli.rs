@@ -5,10 +5,10 @@ use std::path::PathBuf;
 use clap::{Parser, Subcommand};
 use fulcrum_core::glottis::{DEFAULT_X1_START_M, ParamId};
 use fulcrum_core::preset;
-use fulcrum_core::tract::{TRACT_LENGTH_RANGE_CM, TractKind};
+use fulcrum_core::tract::{ShapeSet, TRACT_LENGTH_RANGE_CM, TractKind};
 use fulcrum_core::voice::Patch;
 use fulcrum_core::vowel::{self, Vowel};
-use fulcrum_core::{GlottisParams, Model};
+use fulcrum_core::{GlottisParams, Model, VoiceType};
 
 use crate::{bench_plot, demo, figures, render, tune_vowels};
 
@@ -107,6 +107,17 @@ pub struct RenderArgs {
     /// preset's].
     #[arg(long, value_name = "NAME", value_parser = parse_vowel)]
     pub vowel: Option<Vowel>,
+    /// Voice type: man, woman, child, or a size from 0 (man) through 1 (woman) to 2
+    /// (child). Sets the tract length, the vowels' targets (the tube's tuned shapes and
+    /// the formant filter's formants) and the scale of the fold; --param overrides.
+    /// [default: the preset's, a man's voice with the MRI shapes].
+    #[arg(long, value_name = "man|woman|child|SIZE", value_parser = parse_voice)]
+    pub voice: Option<VoiceType>,
+    /// The tube's area functions: `tuned` to the voice's Peterson & Barney targets, or
+    /// the `mri` shapes of one man as measured [default: tuned with --voice, else the
+    /// preset's].
+    #[arg(long, value_name = "tuned|mri", value_parser = parse_shapes)]
+    pub shapes: Option<ShapeSet>,
     /// Play one MIDI note (0–127), held for --duration, then released.
     #[arg(long, value_name = "MIDI", value_parser = clap::value_parser!(u8).range(0..=127))]
     pub note: Option<u8>,
@@ -171,6 +182,12 @@ impl RenderArgs {
         if let Some(tract) = self.tract {
             p.tract = tract;
         }
+        if let Some(voice) = self.voice {
+            p = p.for_voice(voice);
+        }
+        if let Some(shapes) = self.shapes {
+            p.shapes = shapes;
+        }
         if let Some(vowel) = self.vowel {
             p.vowel_a = vowel;
             p.morph = 0.0;
@@ -211,6 +228,16 @@ fn parse_vowel(s: &str) -> Result<Vowel, String> {
         let names: Vec<&str> = Vowel::ALL.iter().map(|v| v.name()).collect();
         format!("unknown vowel `{s}` (expected one of {})", names.join(" "))
     })
+}
+
+fn parse_voice(s: &str) -> Result<VoiceType, String> {
+    VoiceType::from_name(s).ok_or_else(|| {
+        format!("unknown voice `{s}` (expected man, woman, child or a size from 0 to 2)")
+    })
+}
+
+fn parse_shapes(s: &str) -> Result<ShapeSet, String> {
+    ShapeSet::from_name(s).ok_or_else(|| format!("unknown shapes `{s}` (expected tuned or mri)"))
 }
 
 fn parse_model(s: &str) -> Result<Model, String> {

@@ -28,6 +28,8 @@ fn args(wav: &Path) -> RenderArgs {
         x1_start: None,
         tract: Some(TractKind::Tube),
         vowel: Some(Vowel::Aa),
+        voice: None,
+        shapes: None,
         note: None,
         velocity: 100,
         midi: None,

@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 
 use fulcrum_core::engine::{Engine, Event};
 use fulcrum_core::simulate::Run;
-use fulcrum_core::tract::{Tract, TractParams};
+use fulcrum_core::tract::Tract;
 use fulcrum_core::voice::{OUTPUT_FULL_SCALE_PA, Patch};
 use fulcrum_core::{GlottalSample, Glottis, GlottisParams};
 
@@ -171,8 +171,7 @@ pub fn render(args: &RenderArgs, events: Option<&[TimedEvent]>) -> Result<String
 fn render_bare(patch: &Patch, run: &Run, n: usize, outputs: &mut Outputs) -> Result<usize, String> {
     let mut glottis = Glottis::new(run.model, run.params, run.fs_hz, run.x1_start_m)
         .map_err(|e| e.to_string())?;
-    let mut params = TractParams::default();
-    params.tube.tract_length_cm = patch.tract_length_cm;
+    let params = patch.tract_params();
     let mut tract =
         Tract::new(patch.tract, run.fs_hz, patch.vowel_a, &params).map_err(|e| e.to_string())?;
     for k in 1..=n {

@@ -136,6 +136,40 @@ fn bad_input_is_one_line_exit_2_and_no_file() {
     assert_rejected(&["render", "--duration", "-1", "--wav", "WAV"], "duration");
     assert_rejected(&["render", "--duration", "x", "--wav", "WAV"], "x");
     assert_rejected(&["render", "--x1-start", "1", "--wav", "WAV"], "X1");
+    assert_rejected(&["render", "--note", "57", "--voice", "boy", "--wav", "WAV"], "boy");
+    assert_rejected(&["render", "--note", "57", "--voice", "2.5", "--wav", "WAV"], "2.5");
+    assert_rejected(&["render", "--note", "57", "--shapes", "ct", "--wav", "WAV"], "ct");
+}
+
+/// `--voice` picks the voice's tract: a woman's /i/ is a different sound from a man's,
+/// and a size between them is accepted.
+#[test]
+fn voice_types_render_different_sounds() {
+    let dir = scratch("voices");
+    let mut renders = Vec::new();
+    for voice in ["man", "woman", "child", "0.5"] {
+        let wav = dir.join(format!("{voice}.wav"));
+        let out = fulcrum(&[
+            "render",
+            "--note",
+            "57",
+            "--voice",
+            voice,
+            "--vowel",
+            "iy",
+            "--duration",
+            "0.3",
+            "--wav",
+            s(&wav),
+        ]);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        renders.push(std::fs::read(&wav).unwrap());
+    }
+    for (i, a) in renders.iter().enumerate() {
+        for b in &renders[i + 1..] {
+            assert_ne!(a, b, "two voice types rendered the same file");
+        }
+    }
 }
 
 #[test]

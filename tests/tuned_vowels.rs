@@ -5,8 +5,12 @@
 //! formant measurement (`fulcrum_core::formant_measure`), against Peterson & Barney's
 //! targets. Run with `-- --nocapture` for the measured tables.
 
-use fulcrum_core::formant_measure::{impulse_response, resonances_hz};
-use fulcrum_core::tract::Tube;
+use fulcrum_core::VoiceType;
+use fulcrum_core::analysis::pitch_hz;
+use fulcrum_core::engine::{Engine, Event};
+use fulcrum_core::formant_measure::{impulse_response, lpc_formants_hz, resonances_hz};
+use fulcrum_core::tract::{Tract, TractKind, TractParams, Tube};
+use fulcrum_core::voice::{Patch, midi_to_hz};
 use fulcrum_core::vowel::tune::{self, AREA_BOUNDS_CM2};
 use fulcrum_core::vowel::{Speaker, TunedShapes, Vowel, VowelData};
 
@@ -125,4 +129,133 @@ fn tuned_shapes_are_bounded_and_smoothly_changed() {
             assert!(rough < 0.5 * max.max(0.05), "{speaker} {vowel}: {rough} vs {max}");
         }
     }
+}
+
+/// The formant filter of every voice has its F1–F3 within 2% of the voice's targets.
+#[test]
+fn formant_filter_of_every_voice_is_on_its_targets() {
+    let fs = 48_000.0;
+    let mut worst = (0.0f64, String::new());
+    for speaker in Speaker::ALL {
+        let params = TractParams::for_voice(VoiceType::of(speaker));
+        for vowel in Vowel::ALL {
+            let mut t = Tract::new(TractKind::Formant, fs, vowel, &params).unwrap();
+            let ir = impulse_response(|u| t.tick(u), (IR_S * fs) as usize);
+            let f = resonances_hz(&ir, fs, 5000.0, true, 1.0);
+            let want = target(speaker, vowel);
+            for k in 0..3 {
+                let e = (f[k] - want[k]).abs() / want[k];
+                if e > worst.0 {
+                    worst =
+                        (e, format!("{speaker} {vowel} F{}: {:.0} vs {}", k + 1, f[k], want[k]));
+                }
+            }
+        }
+    }
+    println!("formant filter, largest error: {:.2}% ({})", 100.0 * worst.0, worst.1);
+    assert!(worst.0 < 0.02, "{}", worst.1);
+}
+
+/// A note of `voice` singing `vowel` through `tract`, after it has settled, at `fs_hz`.
+fn sung(voice: VoiceType, vowel: Vowel, tract: TractKind, key: u8, fs_hz: f64) -> Vec<f64> {
+    let patch = Patch { tract, vowel_a: vowel, vowel_b: vowel, ..Patch::plain().for_voice(voice) };
+    let mut e = Engine::new(patch, fs_hz).unwrap();
+    e.handle(Event::NoteOn { key, velocity: 1.0 });
+    let skip = (0.4 * fs_hz) as usize;
+    let out: Vec<f64> = (0..skip + (0.8 * fs_hz) as usize).map(|_| e.tick()).collect();
+    out[skip..].to_vec()
+}
+
+/// The peak of the linear-prediction envelope nearest each target, Hz.
+fn nearest_peaks(x: &[f64], fs_hz: f64, want: [f64; 3]) -> [f64; 3] {
+    let peaks = lpc_formants_hz(x, fs_hz, LPC_ORDER, 5000.0, 0.5);
+    want.map(|t| {
+        peaks.iter().copied().min_by(|a, b| (a - t).abs().total_cmp(&(b - t).abs())).unwrap_or(0.0)
+    })
+}
+
+/// Order of the linear prediction at its 12 kHz analysis rate: the rule of thumb of
+/// two poles per kHz plus two (Markel & Gray 1976). Orders 10 and 18 measured worse.
+const LPC_ORDER: usize = 14;
+
+/// The note sung: A2 (110 Hz) for every voice, so that the harmonics sample the envelope
+/// every 110 Hz.
+const KEY: u8 = 45;
+
+/// Rendered notes of every voice and vowel through the tube with its tuned shapes,
+/// measured by linear prediction (the envelope peak nearest each target): F1–F3 within
+/// 6% of the voice's targets.
+///
+/// Linear prediction pulls a formant towards a strong harmonic when few harmonics fall
+/// under it (a man's /i/ F1 of 270 Hz between the harmonics at 220 and 330 Hz is measured
+/// at 226 Hz). So the same note is sung through the formant filter, whose resonances are
+/// the targets within 1.2% by its impulse response: where the measurement misses the
+/// formant filter's formant by more than 6% too, a tube's formant outside the 6% must lie
+/// within 6% of the formant filter's measured one instead (the measurement's error, not
+/// the tract's; listed by the test).
+#[test]
+fn rendered_notes_sing_the_targets() {
+    let fs = 48_000.0;
+    let mut failures = Vec::new();
+    let (mut worst, mut by_reference) = (0.0f64, Vec::new());
+    for speaker in Speaker::ALL {
+        for vowel in Vowel::ALL {
+            let want = target(speaker, vowel);
+            let measure = |tract| {
+                nearest_peaks(&sung(VoiceType::of(speaker), vowel, tract, KEY, fs), fs, want)
+            };
+            let (tube, filter) = (measure(TractKind::Tube), measure(TractKind::Formant));
+            for k in 0..3 {
+                let off = |f: f64, r: f64| (f - r).abs() / r;
+                let (e_tube, e_filter) = (off(tube[k], want[k]), off(filter[k], want[k]));
+                let what = format!(
+                    "{speaker} {vowel} F{}: tube {:.0} Hz, formant filter {:.0} Hz, target {}",
+                    k + 1,
+                    tube[k],
+                    filter[k],
+                    want[k]
+                );
+                if e_tube < 0.06 {
+                    worst = worst.max(e_tube);
+                } else if e_filter >= 0.06 && off(tube[k], filter[k]) < 0.06 {
+                    let e = off(tube[k], filter[k]);
+                    by_reference.push(format!("{what} ({:.1}% from the filter's)", 100.0 * e));
+                } else {
+                    failures.push(what);
+                }
+            }
+        }
+    }
+    println!("largest error of the tube within 6% of the targets: {:.1}%", 100.0 * worst);
+    println!("measured against the formant filter's measurement: {by_reference:#?}");
+    assert!(failures.is_empty(), "{failures:#?}");
+}
+
+/// Every voice type sings in tune over its pitch range (`VoiceType::pitch_range_midi`),
+/// every sixth note and the top one, within 3 cents at 48 kHz, through its tuned tube.
+#[test]
+fn every_voice_type_is_in_tune_over_its_range() {
+    let fs = 48_000.0;
+    let mut worst = 0.0f64;
+    for voice in [VoiceType::MAN, VoiceType::WOMAN, VoiceType::CHILD, VoiceType::new(0.5).unwrap()]
+    {
+        let (lo, hi) = voice.pitch_range_midi();
+        let mut keys: Vec<u8> = (lo..=hi).step_by(6).chain([hi]).collect();
+        keys.dedup();
+        let mut row = Vec::new();
+        for &key in &keys {
+            let patch = Patch::plain().for_voice(voice);
+            let mut e = Engine::new(patch, fs).unwrap();
+            e.handle(Event::NoteOn { key, velocity: 1.0 });
+            let skip = (0.3 * fs) as usize;
+            let x: Vec<f64> = (0..skip + (0.3 * fs) as usize).map(|_| e.tick()).collect();
+            let f = midi_to_hz(f64::from(key));
+            let got = pitch_hz(&x[skip..], fs, f / 1.5, f * 1.5).expect("a pitch");
+            let c = 1200.0 * (got / f).log2();
+            worst = worst.max(c.abs());
+            row.push(format!("{c:+.2}"));
+        }
+        println!("{voice} notes {keys:?}: {} cents", row.join(" "));
+    }
+    assert!(worst <= 3.0, "off by {worst:.2} cents");
 }

@@ -15,8 +15,10 @@ pub mod preset;
 pub mod simulate;
 pub mod tract;
 pub mod voice;
+pub mod voice_type;
 pub mod vowel;
 
 pub use glottis::{GlottalSample, Glottis, GlottisParams, Model, ParamId};
 pub use tract::{Tract, TractKind, TractParams};
+pub use voice_type::VoiceType;
 pub use vowel::Vowel;

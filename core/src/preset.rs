@@ -466,6 +466,9 @@ mod tests {
             mode: VoiceMode::Legato,
             drone: true,
             gain_db: -6.02,
+            // Not in presets yet: read when the engine is built.
+            voice: crate::VoiceType::MAN,
+            shapes: crate::tract::ShapeSet::Mri,
         }
     }
 

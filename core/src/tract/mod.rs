@@ -67,7 +67,8 @@ pub use tube::{
     TubeParams,
 };
 
-use crate::vowel::{DataError, Vowel, VowelData};
+use crate::voice_type::VoiceType;
+use crate::vowel::{AreaFunction, DataError, FormantTarget, TunedShapes, Vowel, VowelData};
 use core::fmt;
 use radiation::Differentiator;
 
@@ -176,6 +177,44 @@ impl fmt::Display for TractKind {
     }
 }
 
+/// Which area functions the tube sings.
+///
+/// The default is still the MRI set: with the tuned set, two reliability tests of
+/// `tests/voice.rs` fail (an 880 Hz /ɑ/ at 44.1 kHz through the surface-wave source at
+/// 2× has −57.1 dB of energy away from its harmonics against the −60 dB target: the
+/// tuned /ɑ/ has its F2 at Peterson & Barney's 1090 Hz, on the source's alias line at
+/// 88.2 − 99·0.88 = 1.08 kHz, where the MRI /ɑ/'s lay at 941 Hz; and the 65th note's
+/// step ratio is 1.54 against 1.5).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub enum ShapeSet {
+    /// The MRI shapes of one man (Story 2008; Story, Titze & Hoffman 1996), as
+    /// measured, whatever the voice: their formants are that speaker's, not the targets'
+    /// (/ʌ/ lands near /ɔ/, the back vowels' F3 lies 400–850 Hz high).
+    #[default]
+    Mri,
+    /// The MRI shapes tuned to the voice's Peterson & Barney targets
+    /// ([`crate::vowel::tune`]), mixed between the groups for sizes between them.
+    Tuned,
+}
+
+impl ShapeSet {
+    /// Both.
+    pub const ALL: [Self; 2] = [Self::Mri, Self::Tuned];
+
+    /// Short name, as on the command line (`mri`, `tuned`).
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::Mri => "mri",
+            Self::Tuned => "tuned",
+        }
+    }
+
+    /// The set with this short name.
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|k| k.name() == name)
+    }
+}
+
 /// Parameters of every tract kind.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct TractParams {
@@ -185,18 +224,71 @@ pub struct TractParams {
     pub formant: FormantParams,
     /// For [`TractKind::None`].
     pub radiation: Radiation,
+    /// The voice whose vowels both tracts sing: the targets of the formant filter and of
+    /// the tube's tuned shapes. [`TractParams::for_voice`] also sets the voice's tract
+    /// length and higher formants.
+    pub voice: VoiceType,
+    /// The tube's shapes.
+    pub shapes: ShapeSet,
 }
 
-/// One of the tracts, set to a vowel or a morph between two. Built with the built-in
-/// vowel tables ([`VowelData::builtin`]); [`tick`](Self::tick) and every setter but
-/// [`set_sample_rate`](Self::set_sample_rate) never allocate, lock or panic.
+impl TractParams {
+    /// The default tracts for `voice`: its vowels, its tube length
+    /// ([`VoiceType::tract_length_cm`]) and its formant filter's F4 and F5
+    /// ([`VoiceType::higher_formants_hz`]).
+    pub fn for_voice(voice: VoiceType) -> Self {
+        let mut p = Self { voice, ..Self::default() };
+        p.tube.tract_length_cm = voice.tract_length_cm();
+        p.formant.higher_formants_hz = voice.higher_formants_hz();
+        p
+    }
+}
+
+/// Every vowel's shape and formants for one voice and shape set, built once per tract so
+/// that a morph only looks them up.
 #[derive(Clone, Debug)]
-pub enum Tract {
-    /// The tube.
+struct VowelTable {
+    shapes: Vec<AreaFunction>,
+    formants: [FormantTarget; 10],
+}
+
+impl VowelTable {
+    /// Allocates the shapes.
+    fn new(voice: VoiceType, set: ShapeSet) -> Result<Self, TractError> {
+        let data = VowelData::builtin()?;
+        let tuned = TunedShapes::builtin()?;
+        let mut table = Self {
+            shapes: Vowel::ALL.map(|v| data.area_function(v).clone()).to_vec(),
+            formants: Vowel::ALL.map(|v| *data.formants(v)),
+        };
+        for v in Vowel::ALL {
+            let shape = &mut table.shapes[v.index()];
+            if set == ShapeSet::Tuned {
+                voice.tuned_shape_into(tuned, v, &mut shape.areas_m2);
+                let (a, _, _) = voice.between();
+                shape.source = tuned.area_function(a, v).source;
+                shape.section_length_m =
+                    voice.tract_length_cm() / 100.0 / shape.areas_m2.len() as f64;
+            }
+            table.formants[v.index()] = voice.formants(data, v);
+        }
+        Ok(table)
+    }
+}
+
+/// One of the tracts, set to a vowel or a morph between two, with the vowels of its
+/// voice ([`TractParams::voice`], [`TractParams::shapes`]). [`tick`](Self::tick) and every
+/// setter but [`set_sample_rate`](Self::set_sample_rate) never allocate, lock or panic.
+#[derive(Clone, Debug)]
+pub struct Tract {
+    inner: Inner,
+    vowels: VowelTable,
+}
+
+#[derive(Clone, Debug)]
+enum Inner {
     Tube(Tube),
-    /// The formant filter.
     Formant(FormantFilter),
-    /// Radiation only.
     None(Bypass),
 }
 
@@ -245,24 +337,45 @@ impl Tract {
         vowel: Vowel,
         params: &TractParams,
     ) -> Result<Self, TractError> {
-        let data = VowelData::builtin()?;
-        Ok(match kind {
+        let vowels = VowelTable::new(params.voice, params.shapes)?;
+        let inner = match kind {
             TractKind::Tube => {
-                Self::Tube(Tube::new(fs_hz, params.tube, data.area_function(vowel))?)
+                Inner::Tube(Tube::new(fs_hz, params.tube, &vowels.shapes[vowel.index()])?)
             }
-            TractKind::Formant => {
-                Self::Formant(FormantFilter::new(fs_hz, params.formant, data.formants(vowel))?)
-            }
-            TractKind::None => Self::None(Bypass::new(fs_hz, params.radiation)?),
-        })
+            TractKind::Formant => Inner::Formant(FormantFilter::new(
+                fs_hz,
+                params.formant,
+                &vowels.formants[vowel.index()],
+            )?),
+            TractKind::None => Inner::None(Bypass::new(fs_hz, params.radiation)?),
+        };
+        Ok(Self { inner, vowels })
+    }
+
+    /// The area function the tube sings for `vowel`.
+    pub fn area_function(&self, vowel: Vowel) -> &AreaFunction {
+        &self.vowels.shapes[vowel.index()]
+    }
+
+    /// The formants the formant filter sings for `vowel`.
+    pub fn formant_target(&self, vowel: Vowel) -> &FormantTarget {
+        &self.vowels.formants[vowel.index()]
+    }
+
+    /// The tube, if this is one.
+    pub fn tube(&self) -> Option<&Tube> {
+        match &self.inner {
+            Inner::Tube(t) => Some(t),
+            _ => None,
+        }
     }
 
     /// Which kind this is.
     pub fn kind(&self) -> TractKind {
-        match self {
-            Self::Tube(_) => TractKind::Tube,
-            Self::Formant(_) => TractKind::Formant,
-            Self::None(_) => TractKind::None,
+        match &self.inner {
+            Inner::Tube(_) => TractKind::Tube,
+            Inner::Formant(_) => TractKind::Formant,
+            Inner::None(_) => TractKind::None,
         }
     }
 
@@ -274,16 +387,16 @@ impl Tract {
     /// Glides to the mix `(1 − x)·a + x·b` (areas for the tube, log formants for the
     /// formant filter); `x` is clamped to 0–1.
     pub fn set_morph(&mut self, a: Vowel, b: Vowel, x: f64) {
-        // The tables parsed when the tract was built, so this cannot fail here, and after
-        // the first call `builtin` is one atomic load (no lock, no allocation).
-        let Ok(data) = VowelData::builtin() else { return };
-        match self {
-            Self::Tube(t) => {
+        let table = &self.vowels;
+        match &mut self.inner {
+            Inner::Tube(t) => {
                 // Built-in area functions have 44 sections: always accepted.
-                let _ = t.set_morph(data.area_function(a), data.area_function(b), x);
+                let _ = t.set_morph(&table.shapes[a.index()], &table.shapes[b.index()], x);
             }
-            Self::Formant(f) => f.set_morph(data.formants(a), data.formants(b), x),
-            Self::None(_) => {}
+            Inner::Formant(f) => {
+                f.set_morph(&table.formants[a.index()], &table.formants[b.index()], x);
+            }
+            Inner::None(_) => {}
         }
     }
 
@@ -291,18 +404,18 @@ impl Tract {
     /// clamped to 0–1: the same as `set_morph` with those vowels, without looking them up
     /// and comparing their shapes.
     pub fn set_morph_position(&mut self, x: f64) {
-        match self {
-            Self::Tube(t) => t.set_morph_position(x),
-            Self::Formant(f) => f.set_morph_position(x),
-            Self::None(_) => {}
+        match &mut self.inner {
+            Inner::Tube(t) => t.set_morph_position(x),
+            Inner::Formant(f) => f.set_morph_position(x),
+            Inner::None(_) => {}
         }
     }
 
     /// Sets the tube's length, cm (the formant filter and the bypass have none: their
     /// formants are Peterson & Barney's men, and the length is only checked).
     pub fn set_tract_length_cm(&mut self, cm: f64) -> Result<(), TractError> {
-        match self {
-            Self::Tube(t) => t.set_tract_length_cm(cm),
+        match &mut self.inner {
+            Inner::Tube(t) => t.set_tract_length_cm(cm),
             _ if cm.is_finite()
                 && (TRACT_LENGTH_RANGE_CM.0..=TRACT_LENGTH_RANGE_CM.1).contains(&cm) =>
             {
@@ -314,10 +427,10 @@ impl Tract {
 
     /// Changes the sample rate (may allocate).
     pub fn set_sample_rate(&mut self, fs_hz: f64) -> Result<(), TractError> {
-        match self {
-            Self::Tube(t) => t.set_sample_rate(fs_hz),
-            Self::Formant(f) => f.set_sample_rate(fs_hz),
-            Self::None(b) => {
+        match &mut self.inner {
+            Inner::Tube(t) => t.set_sample_rate(fs_hz),
+            Inner::Formant(f) => f.set_sample_rate(fs_hz),
+            Inner::None(b) => {
                 *b = Bypass::new(fs_hz, b.radiation)?;
                 Ok(())
             }
@@ -328,29 +441,29 @@ impl Tract {
     /// [`Tube::delay_samples`], [`FormantFilter::delay_samples`]); the physics of the
     /// tract, its resonances and the sound's travel through the tube, is not counted.
     pub fn delay_samples(&self) -> f64 {
-        match self {
-            Self::Tube(t) => t.delay_samples(),
-            Self::Formant(f) => f.delay_samples(),
-            Self::None(b) => b.delay_samples(),
+        match &self.inner {
+            Inner::Tube(t) => t.delay_samples(),
+            Inner::Formant(f) => f.delay_samples(),
+            Inner::None(b) => b.delay_samples(),
         }
     }
 
     /// Silence inside, the shape at its target. Never allocates.
     pub fn reset(&mut self) {
-        match self {
-            Self::Tube(t) => t.reset(),
-            Self::Formant(f) => f.reset(),
-            Self::None(b) => b.reset(),
+        match &mut self.inner {
+            Inner::Tube(t) => t.reset(),
+            Inner::Formant(f) => f.reset(),
+            Inner::None(b) => b.reset(),
         }
     }
 
     /// One sample: glottal flow in (m³/s), radiated pressure out (Pa).
     #[inline]
     pub fn tick(&mut self, u_m3_per_s: f64) -> f64 {
-        match self {
-            Self::Tube(t) => t.tick(u_m3_per_s),
-            Self::Formant(f) => f.tick(u_m3_per_s),
-            Self::None(b) => b.tick(u_m3_per_s),
+        match &mut self.inner {
+            Inner::Tube(t) => t.tick(u_m3_per_s),
+            Inner::Formant(f) => f.tick(u_m3_per_s),
+            Inner::None(b) => b.tick(u_m3_per_s),
         }
     }
 
@@ -359,9 +472,9 @@ impl Tract {
     /// ([`Tube::internal_factor`]), 1 for the others.
     #[inline]
     pub fn input_factor(&self) -> usize {
-        match self {
-            Self::Tube(t) => t.internal_factor(),
-            Self::Formant(_) | Self::None(_) => 1,
+        match &self.inner {
+            Inner::Tube(t) => t.internal_factor(),
+            Inner::Formant(_) | Inner::None(_) => 1,
         }
     }
 
@@ -370,10 +483,10 @@ impl Tract {
     /// the bypass take the last sample.
     #[inline]
     pub fn tick_at_input_rate(&mut self, u_m3_per_s: &[f64]) -> f64 {
-        match self {
-            Self::Tube(t) => t.tick_at_internal_rate(u_m3_per_s),
-            Self::Formant(f) => f.tick(u_m3_per_s.last().copied().unwrap_or(0.0)),
-            Self::None(b) => b.tick(u_m3_per_s.last().copied().unwrap_or(0.0)),
+        match &mut self.inner {
+            Inner::Tube(t) => t.tick_at_internal_rate(u_m3_per_s),
+            Inner::Formant(f) => f.tick(u_m3_per_s.last().copied().unwrap_or(0.0)),
+            Inner::None(b) => b.tick(u_m3_per_s.last().copied().unwrap_or(0.0)),
         }
     }
 

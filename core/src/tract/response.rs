@@ -18,7 +18,7 @@
 //! `G·(1 − z⁻¹)·(1 − R(z))·F_{n−1}/√Z_{n−1}`.
 
 use super::tube::Tube;
-use crate::formant_measure::TakeWhileMin;
+use crate::formant_measure::peaks;
 use core::f64::consts::PI;
 use core::ops::{Add, Div, Mul, Sub};
 
@@ -214,20 +214,13 @@ impl Tube {
         let n_grid = ((beyond - LOWEST_HZ) / GRID_HZ) as usize;
         let db: Vec<f64> =
             (0..=n_grid).map(|i| view.level_db(LOWEST_HZ + i as f64 * GRID_HZ)).collect();
-        let mut out = Vec::new();
-        for i in 1..n.min(n_grid) {
-            if !(db[i] > db[i - 1] && db[i] >= db[i + 1]) {
-                continue;
-            }
-            let left = db[..i].iter().rev().take_while_min();
-            let right = db[i + 1..].iter().take_while_min();
-            if db[i] - left.max(right) < MIN_PROMINENCE_DB {
-                continue;
-            }
-            let f = LOWEST_HZ + i as f64 * GRID_HZ;
-            out.push(refine(|x| view.level_db(x), f - GRID_HZ, f + GRID_HZ));
-        }
-        out
+        peaks(&db, 1..n.min(n_grid), MIN_PROMINENCE_DB)
+            .into_iter()
+            .map(|(i, _)| {
+                let f = LOWEST_HZ + i as f64 * GRID_HZ;
+                refine(|x| view.level_db(x), f - GRID_HZ, f + GRID_HZ)
+            })
+            .collect()
     }
 
     /// The resonance nearest `near_hz` within `± span_hz`, Hz, if the level has a

@@ -14,7 +14,7 @@ pub use source::{
 
 use crate::dsp::{Noise, OnePole, fastmath};
 use crate::glottis::{ConfigError, GlottisParams, ParamId};
-use crate::tract::{Tract, TractError, TractKind, TractParams};
+use crate::tract::{Tract, TractError, TractKind};
 use crate::vowel::Vowel;
 use core::f64::consts::TAU;
 use core::fmt;
@@ -131,8 +131,8 @@ const fn morph_index(slot: Slot) -> Option<usize> {
 }
 
 impl Tracts {
-    fn new(fs_hz: f64, vowel: Vowel, length_cm: f64) -> Result<Self, TractError> {
-        let params = TractParams::default();
+    fn new(fs_hz: f64, vowel: Vowel, length_cm: f64, patch: &Patch) -> Result<Self, TractError> {
+        let params = patch.tract_params();
         let mut tube = Tract::new(TractKind::Tube, fs_hz, vowel, &params)?;
         tube.set_tract_length_cm(length_cm)?;
         Ok(Self {
@@ -283,7 +283,7 @@ impl Voice {
     pub fn new(patch: &Patch, fs_hz: f64, seed: u64) -> Result<Self, VoiceError> {
         // The source calibrates its tuning at the patch's pressure as it is built.
         let source = VoiceSource::new(patch.source(), fs_hz)?;
-        let mut tracts = Tracts::new(fs_hz, patch.vowel_a, patch.tract_length_cm)?;
+        let mut tracts = Tracts::new(fs_hz, patch.vowel_a, patch.tract_length_cm, patch)?;
         tracts.set_morph(patch.vowel_a, patch.vowel_b, patch.morph);
         tracts.catch_up_morph(slot_of(patch.tract, 0));
         let period_s = 0.01;

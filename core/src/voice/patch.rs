@@ -1,7 +1,8 @@
 //! Every setting of the playable instrument, with defaults for a natural adult voice.
 
 use crate::glottis::{Contact, GlottisParams, Model};
-use crate::tract::{DEFAULT_TRACT_LENGTH_CM, TractKind};
+use crate::tract::{DEFAULT_TRACT_LENGTH_CM, ShapeSet, TractKind, TractParams};
+use crate::voice_type::VoiceType;
 use crate::vowel::Vowel;
 
 use super::source::{Drive, Quality, SourceSettings};
@@ -71,6 +72,12 @@ pub struct Patch {
     pub drone: bool,
     /// Output gain, dB.
     pub gain_db: f64,
+    /// Voice type: the vowels' targets and the tube's tuned shapes (see
+    /// [`Patch::for_voice`] for what else a voice sets). Read when the engine is built.
+    pub voice: VoiceType,
+    /// The tube's shapes: tuned to the voice's targets, or the MRI shapes as measured.
+    /// Read when the engine is built.
+    pub shapes: ShapeSet,
 }
 
 /// Most voices an engine plays at once.
@@ -118,6 +125,8 @@ impl Default for Patch {
             mode: VoiceMode::Poly,
             drone: false,
             gain_db: 0.0,
+            voice: VoiceType::MAN,
+            shapes: ShapeSet::Mri,
         }
     }
 }
@@ -133,6 +142,27 @@ impl Patch {
             breathiness: 0.0,
             ..Self::default()
         }
+    }
+
+    /// This patch sung by `voice`: its vowels (the tuned shapes), its tract length
+    /// ([`VoiceType::tract_length_cm`]) and its fold, rescaled from the patch's voice to
+    /// the new one ([`VoiceType::rescale_glottis`]).
+    pub fn for_voice(self, voice: VoiceType) -> Self {
+        Self {
+            voice,
+            shapes: ShapeSet::Tuned,
+            tract_length_cm: voice.tract_length_cm(),
+            glottis: voice.rescale_glottis(self.voice, &self.glottis),
+            ..self
+        }
+    }
+
+    /// The tracts of this patch: its voice's ([`TractParams::for_voice`]) with its shapes
+    /// and tube length.
+    pub fn tract_params(&self) -> TractParams {
+        let mut p = TractParams { shapes: self.shapes, ..TractParams::for_voice(self.voice) };
+        p.tube.tract_length_cm = self.tract_length_cm;
+        p
     }
 
     /// The source settings of this patch.
