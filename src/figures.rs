@@ -423,7 +423,9 @@ mod tests {
         assert_eq!(rows, 1 + FIG4_R.len() + FIG5_X0_M.len() + 2, "{table}");
         let table = fs::read_to_string(&files[6]).unwrap();
         let rows = table.lines().filter(|l| l.starts_with("| ") && l.contains(" /")).count();
-        assert_eq!(rows, fulcrum_core::Vowel::ALL.len(), "{table}");
+        // Each vowel for each voice type.
+        let voices = fulcrum_core::vowel::Speaker::ALL.len();
+        assert_eq!(rows, fulcrum_core::Vowel::ALL.len() * voices, "{table}");
         let leftovers: Vec<_> = fs::read_dir(&dir)
             .unwrap()
             .map(|e| e.unwrap().file_name())
