@@ -9,10 +9,12 @@ use fulcrum_core::VoiceType;
 use fulcrum_core::analysis::pitch_hz;
 use fulcrum_core::engine::{Engine, Event};
 use fulcrum_core::formant_measure::{impulse_response, lpc_formants_hz, resonances_hz};
-use fulcrum_core::tract::{Tract, TractKind, TractParams, Tube};
+use fulcrum_core::tract::{ShapeSet, Tract, TractKind, TractParams, Tube};
 use fulcrum_core::voice::{Patch, midi_to_hz};
 use fulcrum_core::vowel::tune::{self, AREA_BOUNDS_CM2};
 use fulcrum_core::vowel::{Speaker, TunedShapes, Vowel, VowelData};
+
+mod common;
 
 /// Impulse response length, s, as in `tests/vowels.rs`.
 const IR_S: f64 = 0.5;
@@ -258,4 +260,35 @@ fn every_voice_type_is_in_tune_over_its_range() {
         println!("{voice} notes {keys:?}: {} cents", row.join(" "));
     }
     assert!(worst <= 3.0, "off by {worst:.2} cents");
+}
+
+/// A tract moved to another voice sings that voice's vowel from its next vowel change on,
+/// as a tract built for it does, without allocating.
+#[test]
+fn a_tract_moved_to_another_voice_sings_its_vowels() {
+    let fs = 48_000.0;
+    for kind in [TractKind::Tube, TractKind::Formant] {
+        let child =
+            TractParams { shapes: ShapeSet::Tuned, ..TractParams::for_voice(VoiceType::CHILD) };
+        let mut moved = Tract::new(kind, fs, Vowel::Aa, &TractParams::default()).unwrap();
+        moved.set_tract_length_cm(child.tube.tract_length_cm).unwrap();
+        common::alloc::assert_counting();
+        let before = common::alloc::allocations();
+        moved.set_voice(VoiceType::CHILD, ShapeSet::Tuned);
+        moved.set_vowel(Vowel::Iy);
+        assert_eq!(common::alloc::allocations(), before, "{kind} allocated");
+        // The shape glides with a time constant of 20 ms: 0.5 s is 25 of them.
+        for _ in 0..24_000 {
+            moved.tick(0.0);
+        }
+        let mut fresh = Tract::new(kind, fs, Vowel::Iy, &child).unwrap();
+        let measure = |t: &mut Tract| {
+            let ir = impulse_response(|u| t.tick(u), (IR_S * fs) as usize);
+            resonances_hz(&ir, fs, 5000.0, true, 1.0)
+        };
+        let (got, want) = (measure(&mut moved), measure(&mut fresh));
+        for k in 0..3 {
+            assert!((got[k] - want[k]).abs() < 1e-3 * want[k], "{kind}: {got:?} vs {want:?}");
+        }
+    }
 }

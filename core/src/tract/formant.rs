@@ -219,6 +219,18 @@ impl FormantFilter {
         self.gliding = true;
     }
 
+    /// Glides F4 and F5 to `hz` (clamped to the range [`FormantFilter::new`] accepts,
+    /// 1–10 kHz, F5 above F4).
+    pub fn set_higher_formants_hz(&mut self, hz: [f64; 2]) {
+        let f4 = if hz[0].is_finite() { hz[0].clamp(1000.0, 9_000.0) } else { 3500.0 };
+        let f5 = if hz[1].is_finite() { hz[1].clamp(f4 + 100.0, 10_000.0) } else { f4 + 1000.0 };
+        self.params.higher_formants_hz = [f4, f5];
+        let hm = |f| hawks_miller_bandwidth_hz(f, HAWKS_MILLER_REFERENCE_F0_HZ);
+        self.target_freq[3..].copy_from_slice(&[f4, f5]);
+        self.target_bw[3..].copy_from_slice(&[hm(f4), hm(f5)]);
+        self.gliding = true;
+    }
+
     /// Moves the mix between the two vowels of the last [`set_morph`](Self::set_morph),
     /// 0 = the first, 1 = the second.
     pub fn set_morph_position(&mut self, x: f64) {

@@ -256,23 +256,40 @@ impl VowelTable {
     /// Allocates the shapes.
     fn new(voice: VoiceType, set: ShapeSet) -> Result<Self, TractError> {
         let data = VowelData::builtin()?;
-        let tuned = TunedShapes::builtin()?;
         let mut table = Self {
             shapes: Vowel::ALL.map(|v| data.area_function(v).clone()).to_vec(),
             formants: Vowel::ALL.map(|v| *data.formants(v)),
         };
-        for v in Vowel::ALL {
-            let shape = &mut table.shapes[v.index()];
-            if set == ShapeSet::Tuned {
-                voice.tuned_shape_into(tuned, v, &mut shape.areas_m2);
-                let (a, _, _) = voice.between();
-                shape.source = tuned.area_function(a, v).source;
-                shape.section_length_m =
-                    voice.tract_length_cm() / 100.0 / shape.areas_m2.len() as f64;
-            }
-            table.formants[v.index()] = voice.formants(data, v);
-        }
+        table.set(voice, set)?;
         Ok(table)
+    }
+
+    /// Fills the table for `voice` and `set` in place: every shape has the MRI shapes'
+    /// sections (44, as the tuned ones), so nothing allocates.
+    fn set(&mut self, voice: VoiceType, set: ShapeSet) -> Result<(), TractError> {
+        let data = VowelData::builtin()?;
+        let tuned = TunedShapes::builtin()?;
+        for v in Vowel::ALL {
+            let shape = &mut self.shapes[v.index()];
+            match set {
+                ShapeSet::Mri => {
+                    let mri = data.area_function(v);
+                    shape.areas_m2.clear();
+                    shape.areas_m2.extend_from_slice(&mri.areas_m2);
+                    shape.source = mri.source;
+                    shape.section_length_m = mri.section_length_m;
+                }
+                ShapeSet::Tuned => {
+                    voice.tuned_shape_into(tuned, v, &mut shape.areas_m2);
+                    let (a, _, _) = voice.between();
+                    shape.source = tuned.area_function(a, v).source;
+                    shape.section_length_m =
+                        voice.tract_length_cm() / 100.0 / shape.areas_m2.len() as f64;
+                }
+            }
+            self.formants[v.index()] = voice.formants(data, v);
+        }
+        Ok(())
     }
 }
 
@@ -360,6 +377,21 @@ impl Tract {
     /// The formants the formant filter sings for `vowel`.
     pub fn formant_target(&self, vowel: Vowel) -> &FormantTarget {
         &self.vowels.formants[vowel.index()]
+    }
+
+    /// Sings the vowels of `voice` with the tube's `shapes` from the next
+    /// [`set_morph`](Self::set_morph) or [`set_vowel`](Self::set_vowel) on (the shape or
+    /// formants sounding stay until then, and glide there), and glides the formant
+    /// filter's F4 and F5 to the voice's ([`VoiceType::higher_formants_hz`]). Does not
+    /// allocate; the tube's length is not changed (see
+    /// [`set_tract_length_cm`](Self::set_tract_length_cm) and
+    /// [`VoiceType::tract_length_cm`]).
+    pub fn set_voice(&mut self, voice: VoiceType, shapes: ShapeSet) {
+        // The tables parsed when the tract was built, so this cannot fail here.
+        let _ = self.vowels.set(voice, shapes);
+        if let Inner::Formant(f) = &mut self.inner {
+            f.set_higher_formants_hz(voice.higher_formants_hz());
+        }
     }
 
     /// The tube, if this is one.
