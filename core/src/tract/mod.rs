@@ -444,7 +444,7 @@ impl Tract {
     }
 
     /// Sets the tube's length, cm (the formant filter and the bypass have none: their
-    /// formants are Peterson & Barney's men, and the length is only checked).
+    /// formants are their voice's Peterson & Barney targets, and the length is only checked).
     pub fn set_tract_length_cm(&mut self, cm: f64) -> Result<(), TractError> {
         match &mut self.inner {
             Inner::Tube(t) => t.set_tract_length_cm(cm),
