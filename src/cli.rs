@@ -8,13 +8,14 @@ use fulcrum_core::engine::Event;
 use fulcrum_core::glottis::DEFAULT_X1_START_M;
 use fulcrum_core::offline::preset;
 use fulcrum_core::params::{self, Param};
-use fulcrum_core::tract::TractKind;
+use fulcrum_core::tract::{ShapeSet, TractKind};
 use fulcrum_core::voice::Patch;
+use fulcrum_core::voice_type::VoiceType;
 use fulcrum_core::vowel::{self, Vowel};
 use fulcrum_core::{GlottisParams, Model};
 
 use crate::request::RenderRequest;
-use crate::{bench_plot, demo, figures, render};
+use crate::{bench_plot, demo, figures, render, tune_vowels};
 
 /// Fulcrum: a vocal synthesizer whose sound comes from a seesaw one-mass model of the
 /// vocal folds.
@@ -40,6 +41,17 @@ enum Command {
     Vowels,
     /// List the factory presets.
     Presets,
+    /// Tune the MRI area functions to the formant targets of men, women and children and
+    /// write the shipped table of tuned shapes.
+    TuneVowels {
+        /// The table to write (replaced whole, never half-written).
+        #[arg(
+            long,
+            value_name = "FILE.csv",
+            default_value = "assets/vowels/tuned-area-functions.csv"
+        )]
+        out: PathBuf,
+    },
     /// Print the table of every parameter (keys, ranges, defaults) as Markdown: the
     /// README's table.
     Params,
@@ -108,6 +120,17 @@ pub struct RenderArgs {
     /// preset's].
     #[arg(long, value_name = "NAME", value_parser = parse_vowel)]
     pub vowel: Option<Vowel>,
+    /// Voice type: man, woman, child, or a size from 0 (man) through 1 (woman) to 2
+    /// (child). Sets the tract length, the vowels' targets (the tube's tuned shapes and
+    /// the formant filter's formants) and the scale of the fold; --param overrides.
+    /// [default: the preset's, a man's voice with the MRI shapes].
+    #[arg(long, value_name = "man|woman|child|SIZE", value_parser = parse_voice)]
+    pub voice: Option<VoiceType>,
+    /// The tube's area functions: `tuned` to the voice's Peterson & Barney targets, or
+    /// the `mri` shapes of one man as measured [default: tuned with --voice, else the
+    /// preset's].
+    #[arg(long, value_name = "tuned|mri", value_parser = parse_shapes)]
+    pub shapes: Option<ShapeSet>,
     /// Play one MIDI note (0–127), held for --duration, then released.
     #[arg(long, value_name = "MIDI", value_parser = clap::value_parser!(u8).range(0..=127))]
     pub note: Option<u8>,
@@ -161,6 +184,12 @@ impl RenderArgs {
         }
         if let Some(tract) = self.tract {
             p.tract = tract;
+        }
+        if let Some(voice) = self.voice {
+            p = p.for_voice(voice);
+        }
+        if let Some(shapes) = self.shapes {
+            p.shapes = shapes;
         }
         if let Some(vowel) = self.vowel {
             p.vowel_a = vowel;
@@ -237,6 +266,16 @@ fn parse_vowel(s: &str) -> Result<Vowel, String> {
     })
 }
 
+fn parse_voice(s: &str) -> Result<VoiceType, String> {
+    VoiceType::from_name(s).ok_or_else(|| {
+        format!("unknown voice `{s}` (expected man, woman, child or a size from 0 to 2)")
+    })
+}
+
+fn parse_shapes(s: &str) -> Result<ShapeSet, String> {
+    ShapeSet::from_name(s).ok_or_else(|| format!("unknown shapes `{s}` (expected tuned or mri)"))
+}
+
 fn parse_model(s: &str) -> Result<Model, String> {
     Model::from_name(s).ok_or_else(|| format!("unknown model `{s}` (expected seesaw or wave)"))
 }
@@ -279,6 +318,7 @@ pub fn run(cli: Cli) -> Result<(), String> {
             }
             Ok(())
         }
+        Command::TuneVowels { out } => tune_vowels::run(&out),
         Command::Params => {
             print!("{}", params::markdown_table());
             Ok(())

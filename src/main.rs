@@ -10,6 +10,7 @@ mod demo;
 mod figures;
 mod render;
 mod request;
+mod tune_vowels;
 
 use std::process::ExitCode;
 

@@ -11,6 +11,7 @@ pub mod glottis;
 pub mod monitor;
 pub mod tract;
 pub mod voice;
+pub mod voice_type;
 pub mod vowel;
 
 // The parameter table, which both halves read.
@@ -21,4 +22,5 @@ pub mod offline;
 
 pub use glottis::{GlottalSample, Glottis, GlottisParams, Model, ParamId};
 pub use tract::{Tract, TractKind, TractParams};
+pub use voice_type::VoiceType;
 pub use vowel::Vowel;

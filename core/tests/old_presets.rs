@@ -47,6 +47,7 @@ fn a_preset_written_by_0_1_loads_as_the_patch_it_was() {
         mode: VoiceMode::Legato,
         drone: false,
         gain_db: -3.5,
+        ..Patch::default()
     };
     assert_eq!(load("written-by-0.1.fulcrum"), want);
     // And it reads back the same from this version's format.

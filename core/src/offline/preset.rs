@@ -346,6 +346,8 @@ mod tests {
             mode: VoiceMode::Legato,
             drone: true,
             gain_db: -6.02,
+            voice: crate::voice_type::VoiceType::new(0.75).unwrap(),
+            shapes: crate::tract::ShapeSet::Tuned,
         }
     }
 

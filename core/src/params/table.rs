@@ -8,8 +8,9 @@
 
 use super::{Choice, Display, Group, Kind, ParamInfo, Scale};
 use crate::glottis::{Contact, Model};
-use crate::tract::{DEFAULT_TRACT_LENGTH_CM, TRACT_LENGTH_RANGE_CM, TractKind};
+use crate::tract::{DEFAULT_TRACT_LENGTH_CM, ShapeSet, TRACT_LENGTH_RANGE_CM, TractKind};
 use crate::voice::{Drive, MAX_VOICES, Quality, VoiceMode};
+use crate::voice_type::VoiceType;
 use crate::vowel::Vowel;
 
 /// The version of Fulcrum that the first table shipped with.
@@ -46,6 +47,14 @@ const VOWELS: &[Choice] = &[
     Choice { id: "ah", name: "/ʌ/ hud" },
     Choice { id: "er", name: "/ɝ/ heard" },
 ];
+
+const SHAPES: &[Choice] = &[
+    Choice { id: "mri", name: "MRI (one man, as measured)" },
+    Choice { id: "tuned", name: "Tuned to the voice's formants" },
+];
+
+/// The version that added the voice types and the tuned shapes.
+const V0_2: &str = "0.2.0";
 
 const MODES: &[Choice] = &[
     Choice { id: "poly", name: "Poly" },
@@ -272,6 +281,20 @@ table! {
         display: plain("", 0), smoothing_s: 0.0, per_note: false, host: true, since: V0_1,
         help: "Second vowel of the morph; /i/.",
         get: |p| index(&Vowel::ALL, &p.vowel_b), set: |p, v| p.vowel_b = pick(&Vowel::ALL, v),
+    }
+    Shapes {
+        id: "shapes", key: "shapes", name: "Tube shapes", group: Group::Tract, unit: "",
+        min: 0.0, max: last(SHAPES), default: 0.0, kind: Kind::Choice(SHAPES),
+        display: plain("", 0), smoothing_s: 0.0, per_note: false, host: false, since: V0_2,
+        help: "The tube's area functions: Story's MRI shapes (2008) as measured, or tuned to the voice type's Peterson & Barney (1952) formants; read when the engine is built.",
+        get: |p| index(&ShapeSet::ALL, &p.shapes), set: |p, v| p.shapes = pick(&ShapeSet::ALL, v),
+    }
+    VoiceSize {
+        id: "voice", key: "voice", name: "Voice type", group: Group::Tract, unit: "",
+        min: VoiceType::SIZE_RANGE.0, max: VoiceType::SIZE_RANGE.1, default: 0.0, kind: LINEAR,
+        display: plain("", 2), smoothing_s: 0.0, per_note: false, host: false, since: V0_2,
+        help: "The speaker whose formants the vowels aim for: 0 man, 1 woman, 2 child (Peterson & Barney 1952), sizes between mixed; read when the engine is built (`fulcrum render --voice` also sets the tract length and the fold).",
+        get: |p| p.voice.size(), set: |p, v| p.voice = VoiceType::new(v).unwrap_or(VoiceType::MAN),
     }
     Morph {
         id: "morph", key: "morph", name: "Vowel morph", group: Group::Tract, unit: "",

@@ -219,6 +219,18 @@ impl FormantFilter {
         self.gliding = true;
     }
 
+    /// Glides F4 and F5 to `hz` (clamped to the range [`FormantFilter::new`] accepts,
+    /// 1–10 kHz, F5 above F4).
+    pub fn set_higher_formants_hz(&mut self, hz: [f64; 2]) {
+        let f4 = if hz[0].is_finite() { hz[0].clamp(1000.0, 9_000.0) } else { 3500.0 };
+        let f5 = if hz[1].is_finite() { hz[1].clamp(f4 + 100.0, 10_000.0) } else { f4 + 1000.0 };
+        self.params.higher_formants_hz = [f4, f5];
+        let hm = |f| hawks_miller_bandwidth_hz(f, HAWKS_MILLER_REFERENCE_F0_HZ);
+        self.target_freq[3..].copy_from_slice(&[f4, f5]);
+        self.target_bw[3..].copy_from_slice(&[hm(f4), hm(f5)]);
+        self.gliding = true;
+    }
+
     /// Moves the mix between the two vowels of the last [`set_morph`](Self::set_morph),
     /// 0 = the first, 1 = the second.
     pub fn set_morph_position(&mut self, x: f64) {
@@ -282,19 +294,25 @@ impl FormantFilter {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::vowel::{Vowel, VowelData};
+    use crate::vowel::{Speaker, Vowel, VowelData};
 
     #[test]
     fn table_bandwidths_are_the_hawks_miller_formula() {
         let d = VowelData::builtin().unwrap();
-        for v in Vowel::ALL {
-            let t = d.formants(v);
+        // Each group at its F0: the formula's reference for the men, Peterson & Barney's
+        // mean F0 for the women and the children.
+        let groups = [(Speaker::Man, HAWKS_MILLER_REFERENCE_F0_HZ), (Speaker::Woman, 223.0)];
+        for ((speaker, f0), v) in groups
+            .into_iter()
+            .chain([(Speaker::Child, 264.0)])
+            .flat_map(|g| Vowel::ALL.map(|v| (g, v)))
+        {
+            let t = d.speaker_formants(speaker, v);
             for k in 0..3 {
-                let b =
-                    hawks_miller_bandwidth_hz(t.frequencies_hz[k], HAWKS_MILLER_REFERENCE_F0_HZ);
+                let b = hawks_miller_bandwidth_hz(t.frequencies_hz[k], f0);
                 assert!(
                     (b - t.bandwidths_hz[k]).abs() <= 0.05 + 1e-9,
-                    "{v} B{}: {b} vs {}",
+                    "{speaker} {v} B{}: {b} vs {}",
                     k + 1,
                     t.bandwidths_hz[k]
                 );
