@@ -232,10 +232,21 @@ fn a_stolen_voice_does_not_click() {
 /// Plays `key` at `from`, switches to `to` with `set_patch` once settled, and returns
 /// the steady steps of both patches and the largest step after the switch.
 fn switch_click(from: Patch, to: Patch, key: u8, fs_hz: f64) -> (Click, Vec<f64>) {
+    switch_click_after(from, to, key, fs_hz, SETTLED_S)
+}
+
+/// [`switch_click`] with the switch `settled_s` after the note-on.
+fn switch_click_after(
+    from: Patch,
+    to: Patch,
+    key: u8,
+    fs_hz: f64,
+    settled_s: f64,
+) -> (Click, Vec<f64>) {
     let steady = steady_step(from, fs_hz, key).max(steady_step(to, fs_hz, key));
     let mut e = engine(from, fs_hz);
     note_on(&mut e, key);
-    render(&mut e, SETTLED_S);
+    render(&mut e, settled_s);
     e.set_patch(&to);
     let x = render(&mut e, SETTLED_S);
     (Click { steady, transition: max_step(&x) }, x)
@@ -308,6 +319,37 @@ fn tract_kind_switches_do_not_click() {
         let from = Patch { tract: a, ..Patch::plain() };
         let (click, _) = switch_click(from, Patch { tract: b, ..from }, 55, fs);
         check_click(&format!("tract switch {a} -> {b}"), &click);
+    }
+}
+
+/// A change of quality on a sounding note moves its sound by less than a sample (each
+/// setting is padded to the one latency) and starts the new decimator where the flow is:
+/// no click, between neighbouring qualities and from the cheapest to the dearest, through
+/// the tube and the formant filter, at four points of the glottal cycle (the flow is 0
+/// while the glottis is closed, and a step of it is heard only while it is open).
+#[test]
+fn quality_switches_do_not_click() {
+    let fs = 48_000.0;
+    let key = 55;
+    let period_s = 1.0 / midi_to_hz(f64::from(key));
+    let q = Quality::ALL;
+    let mut pairs: Vec<(Quality, Quality)> = q.windows(2).map(|w| (w[0], w[1])).collect();
+    pairs.push((q[0], q[q.len() - 1]));
+    let name = |q: Quality| format!("{}x{}", q.oversampling, if q.blamp { "+" } else { "" });
+    for tract in [TractKind::Tube, TractKind::Formant] {
+        for &(a, b) in &pairs {
+            for (from, to) in [(a, b), (b, a)] {
+                let from_patch = Patch { quality: from, tract, ..Patch::plain() };
+                let to_patch = Patch { quality: to, ..from_patch };
+                for quarter in 0..4 {
+                    let at = SETTLED_S + f64::from(quarter) * period_s / 4.0;
+                    let (click, _) = switch_click_after(from_patch, to_patch, key, fs, at);
+                    let what =
+                        format!("quality {} -> {} ({tract}, {quarter}/4)", name(from), name(to));
+                    check_click(&what, &click);
+                }
+            }
+        }
     }
 }
 
@@ -615,8 +657,8 @@ fn legato_glides_to_an_overlapping_note_and_mono_jumps_with_one_voice() {
     }
 }
 
-/// The most the discrete-time processing may delay the output behind the physics, host
-/// samples. The source at the default 2× comes out 1.15 samples late through its decimator
+/// The most the discrete-time processing of the default quality may delay the output
+/// behind the physics, host samples. The source at the default 2× comes out 1.15 samples late through its decimator
 /// (the minimum-phase decimator's 1.65 samples, near the least an 80 dB stopband from half
 /// the output rate allows, less the 0.5 by which its fold runs ahead;
 /// `VoiceSource::delay_samples`) and each tract's radiation by half a step: within 2
@@ -624,6 +666,11 @@ fn legato_glides_to_an_overlapping_note_and_mono_jumps_with_one_voice() {
 /// flow undecimated and its own decimator serves both: 1.4 samples. A decimator each made
 /// it 3.0, and the linear-phase decimators before them 47.5 samples at 48 kHz.
 const MAX_DELAY_SAMPLES: f64 = 2.0;
+
+/// The most the latency may be at 44.1 to 96 kHz, host samples: that of the slowest
+/// setting, the tube behind a decimated source (4× at 44.1 and 48 kHz: 1.2 samples of the
+/// source's decimator and 1.9 of the tube's), rounded.
+const MAX_LATENCY_SAMPLES: f64 = 3.0;
 
 /// Delay of `x` behind `reference`, samples: the lag (within ±`max_lag`) of the largest
 /// cross-correlation, refined by a parabola through it and its neighbours.
@@ -674,46 +721,64 @@ fn bring_down(x: &[f64], k: usize) -> Vec<f64> {
 
 /// The output's delay behind the note-on, measured against a render without any decimator
 /// by cross-correlation over the first 60 ms, is the delay the engine reports, within a
-/// quarter of a sample, and at most [`MAX_DELAY_SAMPLES`], at 44.1, 48 and 96 kHz through
-/// the tube and through the formant filter, for notes 45, 57 and 69.
+/// quarter of a sample, for every quality and tract at 44.1, 48 and 96 kHz (notes 45, 57
+/// and 69 at the default quality, 57 at the others); that delay is within half a sample of
+/// the engine's one latency, the same for every setting at a rate and at most
+/// [`MAX_LATENCY_SAMPLES`]; and the processing of the default quality alone (before the
+/// pad that lines it up) delays by at most [`MAX_DELAY_SAMPLES`].
 ///
 /// The reference plays the same note from the same event with the source not oversampled
 /// (so with no decimator), and, for the tube, at the tube's internal rate (88.2 or 96
 /// kHz), where the tube has the same sections and needs no decimator; it is brought to the
 /// host rate with a zero-phase low-pass. Its own delay (the half step of the radiation at
-/// its rate) is added back, so that what is checked is the whole delay from the note-on,
-/// less the physics both renders share (the sound's travel through the tube).
+/// its rate, and its pad) is added back, so that what is checked is the whole delay from
+/// the note-on, less the physics both renders share (the sound's travel through the tube).
 #[test]
-fn the_output_lags_the_note_on_by_the_reported_delay_of_a_few_samples() {
+fn every_setting_lags_the_note_on_by_the_one_latency_within_half_a_sample() {
     let plain = Quality { oversampling: 1, blamp: true };
     for fs in [44_100.0, 48_000.0, 96_000.0] {
-        for tract in [TractKind::Tube, TractKind::Formant] {
-            let patch = Patch { tract, ..Patch::plain() };
+        let mut latencies = Vec::new();
+        for tract in TractKind::ALL {
             let k = if tract == TractKind::Tube {
                 (fulcrum_core::tract::MIN_INTERNAL_RATE_HZ / fs).ceil().max(1.0) as usize
             } else {
                 1
             };
-            for key in [45, 57, 69] {
-                let mut e = engine(patch, fs);
-                let mut r = engine(Patch { quality: plain, ..patch }, k as f64 * fs);
-                note_on(&mut e, key);
-                note_on(&mut r, key);
-                let x = render(&mut e, 0.06);
-                let y = bring_down(&render(&mut r, 0.06), k);
-                let delay = delay_behind(&x, &y, 16) + r.delay_samples() / k as f64;
-                println!(
-                    "{tract} at {fs} Hz, note {key}: the output lags the note-on by {delay:.2} \
-                     samples (reported {:.2}, latency {})",
-                    e.delay_samples(),
-                    e.latency_samples()
-                );
-                let what = format!("{tract} at {fs} Hz, note {key}");
-                assert!((delay - e.delay_samples()).abs() < 0.25, "{what}: {delay}");
-                assert!(delay <= MAX_DELAY_SAMPLES, "{what}: {delay} samples");
-                assert_eq!(e.latency_samples(), delay.round() as u32, "{what}");
+            for quality in Quality::ALL {
+                let patch = Patch { tract, quality, ..Patch::plain() };
+                let keys: &[u8] = if quality == Quality::default() { &[45, 57, 69] } else { &[57] };
+                for &key in keys {
+                    let mut e = engine(patch, fs);
+                    let mut r = engine(Patch { quality: plain, ..patch }, k as f64 * fs);
+                    note_on(&mut e, key);
+                    note_on(&mut r, key);
+                    let x = render(&mut e, 0.06);
+                    let y = bring_down(&render(&mut r, 0.06), k);
+                    let delay = delay_behind(&x, &y, 16) + r.delay_samples() / k as f64;
+                    let processing =
+                        e.voices()[0].processing_delay_samples(quality.oversampling, tract);
+                    let latency = e.latency_samples();
+                    let what = format!(
+                        "{tract}, {}x{} at {fs} Hz, note {key}",
+                        quality.oversampling,
+                        if quality.blamp { "+" } else { "" }
+                    );
+                    println!(
+                        "{what}: the output lags the note-on by {delay:.2} samples (reported \
+                         {:.2}: processing {processing:.2} and a pad; latency {latency})",
+                        e.delay_samples(),
+                    );
+                    assert!((delay - e.delay_samples()).abs() < 0.25, "{what}: {delay}");
+                    assert!((e.delay_samples() - f64::from(latency)).abs() <= 0.5, "{what}");
+                    if quality == Quality::default() {
+                        assert!(processing <= MAX_DELAY_SAMPLES, "{what}: {processing} samples");
+                    }
+                    latencies.push(latency);
+                }
             }
         }
+        assert!(latencies.iter().all(|&l| l == latencies[0]), "{fs} Hz: {latencies:?}");
+        assert!(latencies[0] as f64 <= MAX_LATENCY_SAMPLES, "{fs} Hz: {latencies:?}");
     }
 }
 

@@ -153,17 +153,19 @@ impl Engine {
         &self.voices
     }
 
-    /// The delay the discrete-time processing adds between an event and its sound with
-    /// the patch in use, host samples, at low frequencies (see [`Voice::delay_samples`]):
-    /// 3.1 samples (0.07 ms) at 44.1 and 48 kHz with the default patch, 1.7 at 96 kHz. It
-    /// follows the patch's quality and tract.
+    /// The delay between an event and its sound with the patch in use, host samples, at
+    /// low frequencies (see [`Voice::delay_samples`]): the discrete-time processing of the
+    /// patch's quality and tract and the pad that lines it up with
+    /// [`latency_samples`](Self::latency_samples), within half a sample of it.
     pub fn delay_samples(&self) -> f64 {
         // Every voice has the patch's quality and tract.
         self.voices.first().map_or(0.0, Voice::delay_samples)
     }
 
-    /// [`delay_samples`](Self::delay_samples) rounded to whole samples: the latency to
-    /// report to a host (3 at 44.1 and 48 kHz and 2 at 96 kHz with the default patch).
+    /// The latency to report to a host at this engine's sample rate, whole samples: that of
+    /// the slowest quality and tract ([`Voice::latency_samples`]). It is the same for every
+    /// patch, so a host is told it once, when the engine is built, and a change of quality
+    /// or tract never changes it.
     pub fn latency_samples(&self) -> u32 {
         self.voices.first().map_or(0, Voice::latency_samples)
     }

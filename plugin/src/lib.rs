@@ -45,8 +45,6 @@ pub struct Fulcrum {
     link: EditorLink,
     /// The editor's size and whether it is open.
     editor_state: Arc<EguiEditorState>,
-    /// The latency last reported to the host, samples.
-    latency: u32,
 }
 
 impl Default for Fulcrum {
@@ -62,7 +60,6 @@ impl Default for Fulcrum {
             keys,
             link,
             editor_state: editor::default_state(),
-            latency: 0,
         }
     }
 }
@@ -155,10 +152,10 @@ impl Plugin for Fulcrum {
         self.patch = self.current_patch(0);
         match Engine::new(self.patch, f64::from(config.sample_rate)) {
             Ok(engine) => {
-                // The decimators' few samples (3 at 44.1 and 48 kHz by default), so that
-                // the host lines the notes up with the rest of the project.
-                self.latency = engine.latency_samples();
-                context.set_latency_samples(self.latency);
+                // The latency of the slowest quality and tract at this rate, which every
+                // setting is padded to: told once, here, as hosts require, and never
+                // changed while the plugin is active.
+                context.set_latency_samples(engine.latency_samples());
                 self.engine = Some(engine);
                 true
             }
@@ -243,12 +240,6 @@ impl Plugin for Fulcrum {
         }
         for channel in rest.iter_mut() {
             channel.copy_from_slice(first);
-        }
-        // Quality and tract set the latency; the host hears of a change.
-        let latency = engine.latency_samples();
-        if latency != self.latency {
-            self.latency = latency;
-            context.set_latency_samples(latency);
         }
         let voices = engine.active_voices();
         self.link.meters.record(first, voices, engine.sample_rate_hz() as f32);

@@ -132,7 +132,42 @@ impl Decimator {
 
     /// Clears the history.
     pub fn clear(&mut self) {
-        self.ring.iter_mut().for_each(|x| *x = 0.0);
+        self.fill(0.0);
+    }
+
+    /// Sets the whole history to `x`, as if the input had stood at `x` for ever: the
+    /// output is then `x` (the gain at 0 Hz is 1).
+    pub fn fill(&mut self, x: f64) {
+        self.ring.iter_mut().for_each(|v| *v = x);
+    }
+
+    /// Takes over the history of `other`, a decimator of the same signal by another
+    /// factor, resampled to this one's rate by linear interpolation: what a decimator
+    /// remembers when the rate of its input changes, so that its output carries on from
+    /// where `other`'s was instead of starting from a history the signal never had. Both
+    /// histories span the same time (`TAPS_PER_FACTOR` output samples); this one's
+    /// `factor_ratio` (its factor over `other`'s) times as densely. Never allocates.
+    pub fn resume_from(&mut self, other: &Self, factor_ratio: f64) {
+        let len = self.taps.len();
+        let other_len = other.taps.len();
+        // `other`'s history by age, 0 its newest sample; the age −1, a step of its rate
+        // after the newest, extrapolated.
+        let sample = |age: usize| other.ring[other.pos + other_len - 1 - age.min(other_len - 1)];
+        let at_age = |age: isize| match usize::try_from(age) {
+            Ok(age) => sample(age),
+            Err(_) => 2.0 * sample(0) - sample(1),
+        };
+        for (i, v) in self.ring[..len].iter_mut().enumerate() {
+            // Slot i holds the sample `len − i` steps of this rate before the next input
+            // (the newest last); at `other`'s rate that is an age of:
+            let age = (len - i) as f64 / factor_ratio - 1.0;
+            // At least −1, and a few hundred at most: the cast cannot truncate.
+            let whole = age.floor() as isize;
+            let frac = age - whole as f64;
+            *v = at_age(whole) + frac * (at_age(whole + 1) - at_age(whole));
+        }
+        self.ring.copy_within(..len, len);
+        self.pos = 0;
     }
 }
 
@@ -285,6 +320,44 @@ mod tests {
             b = (b.0 + n as f64 * v * c, b.1 - n as f64 * v * s);
         }
         (b.0 * a.0 + b.1 * a.1) / (a.0 * a.0 + a.1 * a.1)
+    }
+
+    /// A decimator that takes over another's history at a change of factor gives what one
+    /// that had run at the new factor all along gives, to within 1e−3 of the signal's
+    /// amplitude from the first output on (a 0.05-cycle-per-output sine, 2.4 kHz at 48
+    /// kHz, from 4× to 8× and back; a history set to the latest sample instead is 10 times
+    /// further off).
+    #[test]
+    fn a_decimator_resumed_from_another_carries_on_where_it_was() {
+        let f_out = 0.05;
+        let signal = |t_out: f64| (2.0 * core::f64::consts::PI * f_out * t_out).sin();
+        for (from, to) in [(4usize, 8usize), (8, 4)] {
+            let (mut a, mut b, mut all_along) =
+                (Decimator::new(from), Decimator::new(to), Decimator::new(to));
+            let warm = 200;
+            for i in 0..warm * from {
+                a.push(signal(i as f64 / from as f64));
+            }
+            for i in 0..warm * to {
+                all_along.push(signal(i as f64 / to as f64));
+            }
+            b.resume_from(&a, to as f64 / from as f64);
+            let mut filled = Decimator::new(to);
+            filled.fill(signal((warm * from - 1) as f64 / from as f64));
+            let (mut worst, mut worst_filled) = (0.0f64, 0.0f64);
+            for n in warm..warm + 8 {
+                for m in 1..=to {
+                    let x = signal((n * to + m) as f64 / to as f64 - 1.0 / to as f64);
+                    b.push(x);
+                    filled.push(x);
+                    all_along.push(x);
+                }
+                worst = worst.max((b.output() - all_along.output()).abs());
+                worst_filled = worst_filled.max((filled.output() - all_along.output()).abs());
+            }
+            assert!(worst < 1e-3, "{from}x -> {to}x: off by {worst:.2e}");
+            assert!(worst_filled > 10.0 * worst, "{from}x -> {to}x: {worst_filled:.2e}");
+        }
     }
 
     #[test]

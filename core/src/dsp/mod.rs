@@ -1,10 +1,12 @@
 //! Small signal-processing parts shared by the source, the tracts and the voice.
 
 mod decimate;
+mod delay;
 pub mod fastmath;
 mod noise;
 mod smooth;
 
 pub use decimate::Decimator;
+pub use delay::{DelayLine, MAX_DELAY_SAMPLES};
 pub use noise::Noise;
 pub use smooth::{OnePole, smoothing_coefficient};

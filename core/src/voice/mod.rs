@@ -12,7 +12,7 @@ pub use source::{
     Drive, MAX_OVERSAMPLING, Quality, SourceControl, SourceSettings, Steps, VoiceSource,
 };
 
-use crate::dsp::{Noise, OnePole, fastmath};
+use crate::dsp::{DelayLine, Noise, OnePole, fastmath};
 use crate::glottis::{ConfigError, GlottisParams, ParamId};
 use crate::tract::{Tract, TractError, TractKind, TractParams};
 use crate::vowel::Vowel;
@@ -119,6 +119,25 @@ struct Tracts {
     /// The two vowels each of them was last given: while they stay, a moving morph only
     /// moves the mix.
     vowels_given: [(Vowel, Vowel); 3],
+    /// Each tract's output delay (by [`pad_index`]): what lines its setting up with the
+    /// voice's latency (see [`Voice::delay_samples`]).
+    pads: [DelayLine; SLOTS.len()],
+    /// Whether each tract (by [`pad_index`]) takes the source's flow at the source's own
+    /// rate (see [`takes_own_rate`]): decided when it starts to sound, and kept by a tube
+    /// that fades out after a change of quality (see [`Voice::follow_quality`]).
+    own_rate: [bool; SLOTS.len()],
+}
+
+/// Every tract of a voice, in the order of [`pad_index`].
+const SLOTS: [Slot; 4] = [Slot::Tube(0), Slot::Tube(1), Slot::Formant, Slot::None];
+
+/// Index of a tract into [`Tracts::pads`].
+const fn pad_index(slot: Slot) -> usize {
+    match slot {
+        Slot::Tube(i) => i,
+        Slot::Formant => 2,
+        Slot::None => 3,
+    }
 }
 
 /// Index of a tract that has a shape into [`Tracts::morph_behind`].
@@ -143,6 +162,8 @@ impl Tracts {
             morph: (vowel, vowel, 0.0),
             morph_behind: [false; 3],
             vowels_given: [(vowel, vowel); 3],
+            pads: [DelayLine::new(0); SLOTS.len()],
+            own_rate: [false; SLOTS.len()],
         })
     }
 
@@ -150,6 +171,13 @@ impl Tracts {
         self.tubes.iter_mut().for_each(Tract::reset);
         self.formant.reset();
         self.none.reset();
+        self.pads.iter_mut().for_each(DelayLine::clear);
+    }
+
+    /// The output `x` of the tract in `slot`, through its pad.
+    #[inline]
+    fn pad(&mut self, slot: Slot, x: f64) -> f64 {
+        self.pads[pad_index(slot)].tick(x)
     }
 
     fn get(&mut self, slot: Slot) -> &mut Tract {
@@ -262,6 +290,9 @@ pub struct Voice {
     /// The glottal length for the level across the range, kept from the last sample with
     /// its inputs (K, M, L, base pitch): it changes only while one of them glides.
     level_cache: LevelCache,
+    /// The latency of the slowest setting, host samples: every setting's output is padded
+    /// to it (see [`delay_samples`](Self::delay_samples)).
+    latency: u32,
 }
 
 /// See [`Voice::level_cache`](Voice).
@@ -287,7 +318,7 @@ impl Voice {
         tracts.set_morph(patch.vowel_a, patch.vowel_b, patch.morph);
         tracts.catch_up_morph(slot_of(patch.tract, 0));
         let period_s = 0.01;
-        Ok(Self {
+        let mut voice = Self {
             fs_hz,
             source,
             tracts,
@@ -320,7 +351,13 @@ impl Voice {
                 1.0 - (-TAU * ASPIRATION_BAND_HZ.1 * (1.0 / fs_hz)).exp(),
             ),
             level_cache: LevelCache { inputs: (f64::NAN, 0.0, 0.0, 0.0), l_m: 0.0 },
-        })
+            latency: 0,
+        };
+        voice.latency = voice.slowest_setting_delay_samples().round() as u32;
+        for slot in SLOTS {
+            voice.start_path(slot);
+        }
+        Ok(voice)
     }
 
     /// A copy of this voice with its noise seeded by `seed`: what an engine builds its
@@ -354,32 +391,120 @@ impl Voice {
         &self.source
     }
 
-    /// The delay the discrete-time processing adds to the voice at low frequencies, host
-    /// samples: from the fold's motion (and so from a note-on) to the output, the source's
-    /// ([`VoiceSource::delay_samples`]) plus its tract's ([`Tract::delay_samples`]). What
-    /// the physics takes, the sound's travel through the tube (L/c, 0.49 ms at 17 cm) and
-    /// the build-up of its resonances, belongs to the instrument and is not counted. A
+    /// The delay from the fold's motion (and so from a note-on) to the output at low
+    /// frequencies, host samples: what the processing of the setting in use takes
+    /// ([`processing_delay_samples`](Self::processing_delay_samples)) and the whole samples
+    /// of its pad, which bring it to within half a sample of
+    /// [`latency_samples`](Self::latency_samples) whatever the quality and tract.
+    pub fn delay_samples(&self) -> f64 {
+        let pad = self.tracts.pads[pad_index(self.tract)].len();
+        self.path_delay_samples(self.tract) + pad as f64
+    }
+
+    /// What the processing in front of the tract in `slot` delays its output by, as its
+    /// flow is taken now (see [`processing_delay_samples`](Self::processing_delay_samples)),
+    /// host samples.
+    fn path_delay_samples(&self, slot: Slot) -> f64 {
+        let os = self.source.oversampling();
+        let tract = self.tracts.peek(slot);
+        let source = if self.uses_own_rate(slot, os) {
+            source::own_rate_delay_samples_at(os)
+        } else {
+            self.source.delay_samples_at(os)
+        };
+        source + tract.delay_samples()
+    }
+
+    /// Whether the tract in `slot` is fed the flow at the source's own rate with `os`
+    /// steps per sample: if it was set to take it, and `os` is a multiple of its rate (a
+    /// tube kept on it after a change of quality takes every `os/k`-th step).
+    #[inline]
+    fn uses_own_rate(&self, slot: Slot, os: usize) -> bool {
+        let k = self.tracts.peek(slot).input_factor();
+        self.tracts.own_rate[pad_index(slot)] && os >= k && os % k == 0
+    }
+
+    /// Decides how the tract in `slot` takes its flow at the quality in use, and sets its
+    /// pad to match.
+    fn start_path(&mut self, slot: Slot) {
+        let os = self.source.oversampling();
+        let i = pad_index(slot);
+        self.tracts.own_rate[i] = takes_own_rate(self.tracts.peek(slot), os);
+        let delay = self.path_delay_samples(slot);
+        // A few samples, and never negative: the cast cannot truncate.
+        let pad = (f64::from(self.latency) - delay).round().max(0.0) as usize;
+        self.tracts.pads[i].set_len(pad);
+    }
+
+    /// After a change of quality: a tube whose way of taking the flow changes with it
+    /// (undecimated at its own rate, or decimated) crossfades to the other tube, which
+    /// starts on the new way, while it fades out on the old one. Switched on the sounding
+    /// tube, the flow into it would jump by the 1.7 samples between the two ways' delays,
+    /// and its output by its pad's change (together, a click twice the steady note's
+    /// largest step, `tests/voice.rs`). Any other tract takes the new way at once; the
+    /// pads keep its output within half a sample of where it was.
+    fn follow_quality(&mut self) {
+        let os = self.source.oversampling();
+        let slot = self.tract;
+        let own = takes_own_rate(self.tracts.peek(slot), os);
+        match slot {
+            Slot::Tube(i) if own != self.tracts.own_rate[i] && self.tract_fade == 0.0 => {
+                let j = 1 - i;
+                self.tracts.set_tube_length_cm(j, self.tracts.tube_length_cm[i]);
+                self.tube_index = j;
+                self.switch_tract(Slot::Tube(j));
+            }
+            _ => self.start_path(slot),
+        }
+        if self.tract_fade > 0.0 && !matches!(self.previous_tract, Slot::Tube(_)) {
+            let previous = self.previous_tract;
+            self.tracts.own_rate[pad_index(previous)] =
+                takes_own_rate(self.tracts.peek(previous), os);
+        }
+    }
+
+    /// The delay the discrete-time processing of a voice with `oversampling` (1, 2, 4 or
+    /// 8) and the tract `kind` adds at low frequencies, host samples, before any pad: the
+    /// source's ([`VoiceSource::delay_samples`]) plus the tract's ([`Tract::delay_samples`]).
+    /// What the physics takes, the sound's travel through the tube (L/c, 0.49 ms at 17 cm)
+    /// and the build-up of its resonances, belongs to the instrument and is not counted. A
     /// tube that runs at the source's rate takes the flow undecimated
     /// ([`VoiceSource::own_rate_delay_samples`]), the other tracts decimated. With the
     /// default quality (2×): 1.4 samples through the tube at 44.1 and 48 kHz (its internal
     /// rate is the source's), 1.6 at 96 kHz, 1.6 through the formant filter at any rate
     /// (measured from the output by `tests/voice.rs`); two decimators in series made it
     /// 3.0 at 48 kHz, and linear-phase ones 47.5.
-    pub fn delay_samples(&self) -> f64 {
-        let tract = self.tracts.peek(self.tract);
-        let source = if takes_own_rate(tract, self.source.oversampling()) {
-            self.source.own_rate_delay_samples()
+    pub fn processing_delay_samples(&self, oversampling: usize, kind: TractKind) -> f64 {
+        // Every tract of a kind has the same delay.
+        let slot = slot_of(kind, self.tube_index);
+        let tract = self.tracts.peek(slot);
+        let source = if takes_own_rate(tract, oversampling) {
+            source::own_rate_delay_samples_at(oversampling)
         } else {
-            self.source.delay_samples()
+            self.source.delay_samples_at(oversampling)
         };
         source + tract.delay_samples()
     }
 
-    /// [`delay_samples`](Self::delay_samples) rounded to whole samples: the latency to
-    /// report to a host.
-    pub fn latency_samples(&self) -> u32 {
-        // A few samples: the cast cannot truncate.
-        self.delay_samples().round() as u32
+    /// The largest [`processing_delay_samples`](Self::processing_delay_samples) of any
+    /// quality of [`Quality::ALL`] and any tract at this sample rate.
+    pub fn slowest_setting_delay_samples(&self) -> f64 {
+        Quality::ALL
+            .iter()
+            .flat_map(|q| TractKind::ALL.map(|kind| (q.oversampling, kind)))
+            .map(|(os, kind)| self.processing_delay_samples(os, kind))
+            .fold(0.0, f64::max)
+    }
+
+    /// The latency to report to a host, host samples: the
+    /// [`slowest_setting_delay_samples`](Self::slowest_setting_delay_samples) rounded, the
+    /// same for every quality and tract at this sample rate. Every setting's output is
+    /// delayed by the whole samples that bring it within half a sample of it, so that a
+    /// host that compensates this latency lines every setting up with the rest of a
+    /// project, and a change of setting on a sounding note moves its sound by less than a
+    /// sample.
+    pub const fn latency_samples(&self) -> u32 {
+        self.latency
     }
 
     /// The glottis's state after the latest sample (see [`VoiceSource::observe`]).
@@ -431,7 +556,10 @@ impl Voice {
     pub fn apply(&mut self, patch: &Patch) {
         self.source.set_model(patch.model);
         self.source.set_drive(patch.drive);
-        self.source.set_quality(patch.quality);
+        if patch.quality != self.source.settings().quality {
+            self.source.set_quality(patch.quality);
+            self.follow_quality();
+        }
         self.source.set_contact(patch.contact);
         if patch.tract != self.tract.kind() {
             self.switch_tract(slot_of(patch.tract, self.tube_index));
@@ -544,6 +672,7 @@ impl Voice {
                 return Begun::Done(0.0);
             }
             let out = self.tracts.get(self.tract).tick(0.0);
+            let out = self.tracts.pad(self.tract, out);
             self.quiet_samples = if out.abs() < DORMANT_PA { self.quiet_samples + 1 } else { 0 };
             return Begun::Done(out);
         }
@@ -630,11 +759,14 @@ impl Voice {
         let steps = &sample.steps;
         let os = steps.flows().len();
         let fading = self.tract_fade > 0.0;
-        let host = !takes_own_rate(self.tracts.peek(self.tract), os)
-            || (fading && !takes_own_rate(self.tracts.peek(self.previous_tract), os));
+        let own = (
+            self.uses_own_rate(self.tract, os),
+            fading && self.uses_own_rate(self.previous_tract, os),
+        );
+        let host = !own.0 || (fading && !own.1);
         let flow =
             Flow { steps, gain, host_m3_per_s: if host { self.source.finish(steps) } else { 0.0 } };
-        let out = self.radiate(&flow);
+        let out = self.radiate(&flow, own);
         if out.is_finite() {
             out
         } else {
@@ -655,7 +787,9 @@ impl Voice {
         self.tracts.catch_up_morph(slot);
         if slot != self.previous_tract || self.tract_fade == 0.0 {
             self.tracts.get(slot).reset();
+            self.tracts.pads[pad_index(slot)].clear();
         }
+        self.start_path(slot);
         self.previous_tract = self.tract;
         self.tract = slot;
         self.tract_fade = 1.0;
@@ -669,14 +803,20 @@ impl Voice {
     /// incoming tract rises with a smoothstep over [`TRACT_CROSSFADE_S`], like the flow of
     /// a note's attack, while the *output* of the outgoing tract, ringing on, falls with
     /// the complementary weight.
+    ///
+    /// `own` says whether the sounding and the outgoing tract take the flow at the
+    /// source's own rate.
     #[inline]
-    fn radiate(&mut self, flow: &Flow<'_>) -> f64 {
+    fn radiate(&mut self, flow: &Flow<'_>, own: (bool, bool)) -> f64 {
         if self.tract_fade == 0.0 {
-            return flow.feed(self.tracts.get(self.tract), 1.0);
+            let out = flow.feed(self.tracts.get(self.tract), 1.0, own.0);
+            return self.tracts.pad(self.tract, out);
         }
         let incoming_share = envelope::smoothstep(1.0 - self.tract_fade);
-        let incoming = flow.feed(self.tracts.get(self.tract), incoming_share);
-        let outgoing = flow.feed(self.tracts.get(self.previous_tract), 1.0);
+        let incoming = flow.feed(self.tracts.get(self.tract), incoming_share, own.0);
+        let incoming = self.tracts.pad(self.tract, incoming);
+        let outgoing = flow.feed(self.tracts.get(self.previous_tract), 1.0, own.1);
+        let outgoing = self.tracts.pad(self.previous_tract, outgoing);
         self.tract_fade = (self.tract_fade - 1.0 / (TRACT_CROSSFADE_S * self.fs_hz)).max(0.0);
         incoming + (1.0 - incoming_share) * outgoing
     }
@@ -745,17 +885,20 @@ struct Flow<'a> {
 }
 
 impl Flow<'_> {
-    /// Feeds `share` of the flow to `tract`, at the source's rate or decimated, and
-    /// returns its output, Pa.
+    /// Feeds `share` of the flow to `tract`, at the tract's input rate (`own`: every
+    /// step of the source, or every `os/k`-th for a tract taking `k` per sample) or
+    /// decimated, and returns its output, Pa.
     #[inline]
-    fn feed(&self, tract: &mut Tract, share: f64) -> f64 {
-        let flows = self.steps.flows();
-        if takes_own_rate(tract, flows.len()) {
+    fn feed(&self, tract: &mut Tract, share: f64, own: bool) -> f64 {
+        if own {
+            let flows = self.steps.flows();
+            let k = tract.input_factor();
+            let stride = flows.len() / k;
             let mut u = [0.0; MAX_OVERSAMPLING];
-            for (u, f) in u.iter_mut().zip(flows) {
+            for (u, f) in u.iter_mut().zip(flows.iter().skip(stride - 1).step_by(stride)) {
                 *u = share * (f * self.gain);
             }
-            tract.tick_at_input_rate(&u[..flows.len()])
+            tract.tick_at_input_rate(&u[..k])
         } else {
             tract.tick(share * (self.host_m3_per_s * self.gain))
         }

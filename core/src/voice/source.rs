@@ -414,6 +414,8 @@ pub struct VoiceSource {
     /// Decimators by 2, 4 and 8, all built at construction so that the quality can change
     /// without allocating.
     decimators: [Decimator; 3],
+    /// The flow of the latest step, m³/s: where the decimator of a new quality starts.
+    last_flow_m3_per_s: f64,
 }
 
 /// Index into [`VoiceSource::decimators`] for an oversampling factor above 1.
@@ -445,6 +447,7 @@ impl VoiceSource {
             regulated: false,
             fs_hz,
             decimators: [Decimator::new(2), Decimator::new(4), Decimator::new(8)],
+            last_flow_m3_per_s: 0.0,
         };
         source.calibrate(p.ps_pa.max(1.0));
         Ok(source)
@@ -469,7 +472,13 @@ impl VoiceSource {
     /// default 2× (d = 3.3), 1.2 at 4× (d = 7.8) and 1.15 at 8× (d = 16.2); the
     /// linear-phase decimator this replaced made it 23.2 at 4×.
     pub fn delay_samples(&self) -> f64 {
-        let os = self.oversampling();
+        self.delay_samples_at(self.oversampling())
+    }
+
+    /// [`delay_samples`](Self::delay_samples) with `oversampling` steps per output sample
+    /// (1, 2, 4 or 8) instead of the quality's.
+    pub fn delay_samples_at(&self, oversampling: usize) -> f64 {
+        let os = oversampling.clamp(1, MAX_OVERSAMPLING);
         let decimator =
             if os > 1 { self.decimators[decimator_index(os)].delay_samples() } else { 0.0 };
         (1.0 + decimator) / os as f64 - 1.0
@@ -481,7 +490,7 @@ impl VoiceSource {
     /// samples: `1/os − 1`, −0.5 at 2×. The flow is early: the steps of sample n reach
     /// `(n + 1)/fs`, and only the polyBLAMP's one step is held back.
     pub fn own_rate_delay_samples(&self) -> f64 {
-        1.0 / self.oversampling() as f64 - 1.0
+        own_rate_delay_samples_at(self.oversampling())
     }
 
     /// Steps per output sample.
@@ -510,6 +519,7 @@ impl VoiceSource {
         self.regulation_per_s = 0.0;
         self.regulated = true;
         self.decimators.iter_mut().for_each(Decimator::clear);
+        self.last_flow_m3_per_s = 0.0;
     }
 
     /// Sets a fold at rest moving (note-on) towards a swing of `swing_m`; a fold already
@@ -567,14 +577,33 @@ impl VoiceSource {
         self.settings.model = model;
     }
 
-    /// Changes oversampling and corner correction. Never allocates; the decimator of the
-    /// new factor starts from silence.
+    /// Changes oversampling and corner correction. Never allocates.
+    ///
+    /// The decimator of the new factor takes over the flow's history from the old one
+    /// ([`Decimator::resume_from`]), or, coming from no oversampling, starts as if the flow
+    /// had stood at its latest value: the glottal flow has a large mean, and a decimator
+    /// starting from silence would ramp from 0 to it within two samples, a step of the
+    /// flow that the tract radiates as a click on a sounding note (42 times the largest
+    /// step of the steady note, `tests/voice.rs`).
     pub fn set_quality(&mut self, quality: Quality) {
-        if quality != self.settings.quality {
-            let os = quality.oversampling;
-            self.settings.quality =
-                Quality { oversampling: os.clamp(1, MAX_OVERSAMPLING), ..quality };
-            self.decimators[decimator_index(os)].clear();
+        if quality == self.settings.quality {
+            return;
+        }
+        let old = self.oversampling();
+        let os = quality.oversampling.clamp(1, MAX_OVERSAMPLING);
+        self.settings.quality = Quality { oversampling: os, ..quality };
+        if os == old || os == 1 {
+            return;
+        }
+        let (to, from) = (decimator_index(os), decimator_index(old));
+        if old == 1 {
+            self.decimators[to].fill(self.last_flow_m3_per_s);
+        } else {
+            let [low, high] = if from < to { [from, to] } else { [to, from] };
+            let (a, b) = self.decimators.split_at_mut(high);
+            let (new, old_decimator) =
+                if from < to { (&mut b[0], &a[low]) } else { (&mut a[low], &b[0]) };
+            new.resume_from(old_decimator, os as f64 / old as f64);
         }
     }
 
@@ -684,6 +713,7 @@ impl VoiceSource {
             self.regulate(swing_m, STALL_PERIODS / self.f_linear_hz, steps.target_m);
         }
         steps.flows[os - 1 - steps.left] = sub;
+        self.last_flow_m3_per_s = sub;
         if os > 1 {
             self.decimators[decimator_index(os)].push(sub);
         }
@@ -723,6 +753,11 @@ impl VoiceSource {
         self.regulation_per_s = g / period;
         self.regulated = true;
     }
+}
+
+/// [`VoiceSource::own_rate_delay_samples`] with `oversampling` steps per output sample.
+pub fn own_rate_delay_samples_at(oversampling: usize) -> f64 {
+    1.0 / oversampling.clamp(1, MAX_OVERSAMPLING) as f64 - 1.0
 }
 
 /// √(K/M)/2π, Hz.
