@@ -891,3 +891,62 @@ fn interleaved_voices_are_bit_for_bit_the_voices_ticked_one_by_one() {
     assert!(loudest > 1e-2, "the chord sounds ({loudest})");
     assert_eq!(worst, 0.0, "tick and process differ by up to {worst}");
 }
+
+/// Rates a host may run at, Hz: the extremes, the common ones and fractional ones (those
+/// of a host test suite among them).
+const HOST_RATES_HZ: [f64; 13] = [
+    1_000.0, 1_234.567_8, 4_000.0, 8_000.0, 11_025.0, 12_345.678, 22_050.0, 45_678.901, 88_200.0,
+    123_456.78, 192_000.0, 384_000.0, 768_000.0,
+];
+
+/// At every rate from 1 kHz to 768 kHz, fractional ones included, an engine builds with
+/// every tract and sings note 57 (220 Hz) as a host hears it, in blocks of `f32`: every
+/// sample finite and none subnormal (through the release and the ring-out after it), the
+/// note audible and in tune within 5 cents, and every setting's delay within half a
+/// sample of the one latency.
+#[test]
+fn every_host_rate_from_1_to_768_khz_sings_in_tune_with_finite_normal_samples() {
+    for fs in HOST_RATES_HZ {
+        for tract in TractKind::ALL {
+            let patch = Patch { tract, ..Patch::plain() };
+            let mut e = Engine::new(patch, fs).unwrap_or_else(|err| panic!("{fs} Hz: {err}"));
+            let latency = e.latency_samples();
+            for quality in Quality::ALL {
+                e.set_patch(&Patch { quality, ..patch });
+                let off = (e.delay_samples() - f64::from(latency)).abs();
+                assert!(off <= 0.5, "{tract} at {fs} Hz, {quality:?}: {off} from {latency}");
+            }
+            e.set_patch(&patch);
+            let mut out = Vec::new();
+            e.handle(Event::NoteOn { key: 57, velocity: 1.0 });
+            play_blocks(&mut e, 0.5, &mut out);
+            let held = out.len();
+            e.handle(Event::NoteOff { key: 57 });
+            play_blocks(&mut e, 0.5, &mut out);
+            let what = format!("{tract} at {fs} Hz");
+            let bad = out.iter().filter(|x| !x.is_finite() || x.is_subnormal()).count();
+            assert_eq!(bad, 0, "{what}: {bad} samples not finite or subnormal");
+            let x: Vec<f64> = out[held / 2..held].iter().map(|&v| f64::from(v)).collect();
+            let level = db(rms(&x));
+            let hz = pitch_hz(&x, fs, 150.0, 320.0).unwrap_or(f64::NAN);
+            let off = cents(hz, midi_to_hz(57.0));
+            println!(
+                "{what}: latency {latency}, {level:.1} dBFS, {hz:.2} Hz ({off:+.1} cents), \
+                 last sample {:e}",
+                out[out.len() - 1]
+            );
+            assert!(level > -60.0, "{what}: {level} dBFS");
+            assert!(off.abs() < 5.0, "{what}: {hz} Hz");
+        }
+    }
+}
+
+/// Appends `seconds` of `e`'s output to `out`, in blocks of 256 `f32` samples as a host
+/// renders.
+fn play_blocks(e: &mut Engine, seconds: f64, out: &mut Vec<f32>) {
+    let mut block = [0.0f32; 256];
+    for _ in 0..(seconds * e.sample_rate_hz() / block.len() as f64).ceil() as usize {
+        e.process(&mut block);
+        out.extend_from_slice(&block);
+    }
+}

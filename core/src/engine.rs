@@ -466,11 +466,25 @@ impl Engine {
 }
 
 /// The engine's output for the voices' sum `out_pa` at `gain`: full scale is
-/// [`OUTPUT_FULL_SCALE_PA`], limited to ±[`OUTPUT_LIMIT`]. Shared by [`Engine::tick`] and
-/// [`Engine::process`] so that both give the same samples.
+/// [`OUTPUT_FULL_SCALE_PA`], limited to ±[`OUTPUT_LIMIT`], and a magnitude below
+/// [`SILENCE`] is 0. Shared by [`Engine::tick`] and [`Engine::process`] so that both give
+/// the same samples.
 #[inline]
 fn output_sample(gain: f64, out_pa: f64) -> f64 {
-    (gain * out_pa / OUTPUT_FULL_SCALE_PA).clamp(-OUTPUT_LIMIT, OUTPUT_LIMIT)
+    flush_to_silence((gain * out_pa / OUTPUT_FULL_SCALE_PA).clamp(-OUTPUT_LIMIT, OUTPUT_LIMIT))
+}
+
+/// The smallest output magnitude that is not silence, relative to full scale: the
+/// smallest normal `f32` (1.2e−38, −758 dBFS). A ringing tract that decays for hundreds
+/// of milliseconds before its voice sleeps (at a low sample rate, or at −60 dB of gain)
+/// would otherwise hand a host subnormal samples, which are slow to compute with and
+/// which hosts' validators reject.
+pub const SILENCE: f64 = f32::MIN_POSITIVE as f64;
+
+/// `x`, or 0 if its magnitude is below [`SILENCE`].
+#[inline]
+fn flush_to_silence(x: f64) -> f64 {
+    if x.abs() < SILENCE { 0.0 } else { x }
 }
 
 /// Samples per chunk of [`Engine::process`].

@@ -14,7 +14,16 @@
 
 use super::radiation::{Differentiator, Radiation};
 use super::{SMOOTHING_TIME_S, TractError, check_rate, smoothing_coefficient};
+use crate::dsp::Decimator;
 use crate::vowel::FormantTarget;
+
+/// The formant filter runs at the smallest integer multiple of the host rate of at least
+/// this rate, Hz: at the host rate from 8 kHz up, and at 8 to 16 kHz below it (8.64 kHz,
+/// 7 × 1234.57 Hz), where the flow is interpolated linearly up to it and the output
+/// decimated ([`Decimator`]). At a host rate of a few kilohertz the resonators of F2–F5
+/// would otherwise all sit at the highest frequency the rate allows (they are held below
+/// 0.45 of it), piled on one another.
+pub const MIN_FORMANT_RATE_HZ: f64 = 8_000.0;
 
 /// Resonators in the cascade: F1–F3 from the vowel table and two fixed higher ones.
 pub const RESONATORS: usize = 5;
@@ -103,6 +112,12 @@ fn log_formants(t: &FormantTarget) -> [f64; 6] {
 pub struct FormantFilter {
     params: FormantParams,
     fs_hz: f64,
+    /// The internal rate over the host rate (see [`MIN_FORMANT_RATE_HZ`]).
+    factor: usize,
+    /// The last host sample of flow, m³/s (the interpolation up starts from it).
+    u_prev: f64,
+    /// Down to the host rate, if `factor` > 1.
+    decimator: Option<Decimator>,
     beta: f64,
     freq: [f64; RESONATORS],
     bw: [f64; RESONATORS],
@@ -135,9 +150,13 @@ impl FormantFilter {
                 value: params.radiation.listener_distance_m,
             });
         }
+        let factor = internal_factor(fs_hz);
         let mut filter = Self {
             params,
             fs_hz,
+            factor,
+            u_prev: 0.0,
+            decimator: (factor > 1).then(|| Decimator::new(factor)),
             beta: smoothing_coefficient(SMOOTHING_TIME_S, fs_hz),
             freq: [0.0; RESONATORS],
             bw: [0.0; RESONATORS],
@@ -147,7 +166,7 @@ impl FormantFilter {
             log_ends: [log_formants(target); 2],
             gliding: false,
             resonators: [Resonator::default(); RESONATORS],
-            radiate: Differentiator::new(params.radiation, fs_hz),
+            radiate: Differentiator::new(params.radiation, fs_hz * factor as f64),
         };
         filter.set_morph(target, target, 0.0);
         filter.freq = filter.target_freq;
@@ -162,12 +181,21 @@ impl FormantFilter {
         self.fs_hz
     }
 
-    /// What the discretisation delays the sound by at low frequencies, samples: the half
-    /// sample of the first difference that radiates the flow. The resonators, discretised
+    /// Rate the filter runs at (an integer multiple of the host rate), Hz.
+    pub fn internal_rate_hz(&self) -> f64 {
+        self.fs_hz * self.factor as f64
+    }
+
+    /// What the discretisation delays the sound by at low frequencies, host samples: the
+    /// half step (at the internal rate) of the first difference that radiates the flow,
+    /// and the decimator's group delay where there is one. The resonators, discretised
     /// with the trapezoidal rule, add no delay of their own (the rule maps the analogue
-    /// filter's phase onto a warped frequency axis; their group delay is the resonances').
+    /// filter's phase onto a warped frequency axis; their group delay is the resonances'),
+    /// nor does the linear interpolation up (its last step of each host sample is that
+    /// sample).
     pub fn delay_samples(&self) -> f64 {
-        0.5
+        let decimator = self.decimator.as_ref().map_or(0.0, Decimator::delay_samples);
+        (decimator + 0.5) / self.factor as f64
     }
 
     /// Current resonator frequencies F1–F5, Hz.
@@ -180,12 +208,18 @@ impl FormantFilter {
         self.bw
     }
 
-    /// Changes the sample rate, keeping the formants (and the filter states).
+    /// Changes the sample rate, keeping the formants (and the filter states). Allocates
+    /// if the internal rate's factor changes.
     pub fn set_sample_rate(&mut self, fs_hz: f64) -> Result<(), TractError> {
         check_rate(fs_hz)?;
+        let factor = internal_factor(fs_hz);
+        if factor != self.factor {
+            self.factor = factor;
+            self.decimator = (factor > 1).then(|| Decimator::new(factor));
+        }
         self.fs_hz = fs_hz;
         self.beta = smoothing_coefficient(SMOOTHING_TIME_S, fs_hz);
-        self.radiate = Differentiator::new(self.params.radiation, fs_hz);
+        self.radiate = Differentiator::new(self.params.radiation, self.internal_rate_hz());
         self.update();
         Ok(())
     }
@@ -233,6 +267,10 @@ impl FormantFilter {
             r.s2 = 0.0;
         });
         self.radiate.reset();
+        self.u_prev = 0.0;
+        if let Some(d) = &mut self.decimator {
+            d.clear();
+        }
         self.freq = self.target_freq;
         self.bw = self.target_bw;
         self.gliding = false;
@@ -245,11 +283,29 @@ impl FormantFilter {
         if self.gliding {
             self.glide();
         }
-        let mut y = if u_m3_per_s.is_finite() { u_m3_per_s } else { 0.0 };
-        for r in &mut self.resonators {
+        let u = if u_m3_per_s.is_finite() { u_m3_per_s } else { 0.0 };
+        let Some(decimator) = &mut self.decimator else {
+            return Self::step(&mut self.resonators, &mut self.radiate, u);
+        };
+        let step = 1.0 / self.factor as f64;
+        for m in 1..=self.factor {
+            // Linear interpolation up to the internal rate: its images lie above the host
+            // band and the decimator removes them.
+            let ui = self.u_prev + (u - self.u_prev) * (m as f64 * step);
+            decimator.push(Self::step(&mut self.resonators, &mut self.radiate, ui));
+        }
+        self.u_prev = u;
+        decimator.output()
+    }
+
+    /// One step at the internal rate: the cascade, then the radiation.
+    #[inline]
+    fn step(resonators: &mut [Resonator; RESONATORS], radiate: &mut Differentiator, u: f64) -> f64 {
+        let mut y = u;
+        for r in resonators {
             y = r.tick(y);
         }
-        self.radiate.tick(y)
+        radiate.tick(y)
     }
 
     fn glide(&mut self) {
@@ -273,10 +329,17 @@ impl FormantFilter {
     }
 
     fn update(&mut self) {
+        let rate_hz = self.internal_rate_hz();
         for i in 0..RESONATORS {
-            self.resonators[i].set(self.freq[i], self.bw[i], self.fs_hz);
+            self.resonators[i].set(self.freq[i], self.bw[i], rate_hz);
         }
     }
+}
+
+/// The internal rate's factor at the host rate `fs_hz` (see [`MIN_FORMANT_RATE_HZ`]).
+fn internal_factor(fs_hz: f64) -> usize {
+    // The host rate is checked (1 kHz or more): at most 8.
+    (MIN_FORMANT_RATE_HZ / fs_hz).ceil().max(1.0) as usize
 }
 
 #[cfg(test)]

@@ -55,7 +55,7 @@ mod tube;
 
 pub use formant::{
     DEFAULT_HIGHER_FORMANTS_HZ, FormantFilter, FormantParams, HAWKS_MILLER_REFERENCE_F0_HZ,
-    RESONATORS, hawks_miller_bandwidth_hz,
+    MIN_FORMANT_RATE_HZ, RESONATORS, hawks_miller_bandwidth_hz,
 };
 pub use radiation::{
     DEFAULT_AIR_DENSITY_KG_PER_M3, DEFAULT_LISTENER_DISTANCE_M, LipModel, Radiation,
@@ -79,8 +79,12 @@ pub(crate) use crate::dsp::smoothing_coefficient;
 /// change stays below that of the steady vowel.
 pub const SMOOTHING_TIME_S: f64 = 0.02;
 
-/// Sample rates the tracts accept, Hz (as the glottis).
-pub const SAMPLE_RATE_RANGE_HZ: (f64, f64) = (8_000.0, 768_000.0);
+/// Sample rates the tracts accept, Hz: every rate a host may run at. Below 8 kHz the
+/// formant filter runs at an integer multiple of the host rate of at least 8 kHz
+/// ([`MIN_FORMANT_RATE_HZ`]), as the tube always runs at one of at least 80 kHz
+/// ([`MIN_INTERNAL_RATE_HZ`]); up to 768 kHz, the most a host offers, both run at the host
+/// rate from 80 kHz (the tube) and 8 kHz (the formant filter) up.
+pub const SAMPLE_RATE_RANGE_HZ: (f64, f64) = (1_000.0, 768_000.0);
 
 fn check_rate(fs_hz: f64) -> Result<(), TractError> {
     if fs_hz.is_finite() && (SAMPLE_RATE_RANGE_HZ.0..=SAMPLE_RATE_RANGE_HZ.1).contains(&fs_hz) {
