@@ -895,8 +895,19 @@ fn interleaved_voices_are_bit_for_bit_the_voices_ticked_one_by_one() {
 /// Rates a host may run at, Hz: the extremes, the common ones and fractional ones (those
 /// of a host test suite among them).
 const HOST_RATES_HZ: [f64; 13] = [
-    1_000.0, 1_234.567_8, 4_000.0, 8_000.0, 11_025.0, 12_345.678, 22_050.0, 45_678.901, 88_200.0,
-    123_456.78, 192_000.0, 384_000.0, 768_000.0,
+    1_000.0,
+    1_234.567_8,
+    4_000.0,
+    8_000.0,
+    11_025.0,
+    12_345.678,
+    22_050.0,
+    45_678.901,
+    88_200.0,
+    123_456.78,
+    192_000.0,
+    384_000.0,
+    768_000.0,
 ];
 
 /// At every rate from 1 kHz to 768 kHz, fractional ones included, an engine builds with

@@ -117,6 +117,11 @@ pub struct Engine {
 impl Engine {
     /// An engine at `fs_hz` with [`MAX_VOICES`] voices built, `patch.voices` of them
     /// playable. Allocates everything it will ever use.
+    ///
+    /// Any rate a host may run at is accepted, 1 kHz to 768 kHz
+    /// ([`SAMPLE_RATE_RANGE_HZ`](crate::tract::SAMPLE_RATE_RANGE_HZ)), fractional ones
+    /// included: the tube runs at a whole multiple of the rate of at least 80 kHz, and
+    /// below 8 kHz the formant filter at one of at least 8 kHz.
     pub fn new(patch: Patch, fs_hz: f64) -> Result<Self, VoiceError> {
         let patch = sanitize(patch, &Patch::default());
         let first = Voice::new(&patch, fs_hz, VOICE_SEED)?;

@@ -440,15 +440,20 @@ impl Voice {
     /// (undecimated at its own rate, or decimated) crossfades to the other tube, which
     /// starts on the new way, while it fades out on the old one. Switched on the sounding
     /// tube, the flow into it would jump by the 1.7 samples between the two ways' delays,
-    /// and its output by its pad's change (together, a click twice the steady note's
-    /// largest step, `tests/voice.rs`). Any other tract takes the new way at once; the
-    /// pads keep its output within half a sample of where it was.
+    /// and its output by its pad's change (together, a click 1.8 times the steady note's
+    /// largest step from 4× to 2× at 48 kHz, `quality_switches_do_not_click` in
+    /// `tests/voice.rs` before the crossfade). Any other tract, and a sleeping voice's
+    /// tube, takes the new way at once; the pads keep its output within half a sample of
+    /// where it was.
     fn follow_quality(&mut self) {
         let os = self.source.oversampling();
         let slot = self.tract;
         let own = takes_own_rate(self.tracts.peek(slot), os);
+        let sounding = !self.is_asleep();
         match slot {
-            Slot::Tube(i) if own != self.tracts.own_rate[i] && self.tract_fade == 0.0 => {
+            Slot::Tube(i)
+                if own != self.tracts.own_rate[i] && self.tract_fade == 0.0 && sounding =>
+            {
                 let j = 1 - i;
                 self.tracts.set_tube_length_cm(j, self.tracts.tube_length_cm[i]);
                 self.tube_index = j;
