@@ -1,16 +1,23 @@
 //! A minimal offline CLAP host for testing the bundled Fulcrum plugin: it loads the
 //! `.clap`, lists the parameters, renders notes and parameter changes block by block on
-//! an audio thread, and saves and loads the plugin's state.
+//! an audio thread at any sample rate, and saves and loads the plugin's state. Like a
+//! host's event loop it runs the plugin's main-thread callbacks when asked, and it keeps
+//! count of what the plugin asks of it: restarts, and latency changes inside and outside
+//! activation (CLAP allows them only inside).
 
+use std::collections::HashMap;
 use std::error::Error;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, AtomicU32, Ordering};
 use std::sync::{Mutex, OnceLock};
 
+use clack_extensions::latency::{HostLatency, HostLatencyImpl, PluginLatency};
 use clack_extensions::params::{ParamInfoBuffer, PluginParams};
 use clack_extensions::state::PluginState;
 use clack_host::events::Match;
 use clack_host::events::event_types::{MidiEvent, NoteOffEvent, NoteOnEvent, ParamValueEvent};
 use clack_host::prelude::*;
+use clack_host::utils::Cookie;
 
 /// Sample rate of every render, Hz.
 pub const FS_HZ: f64 = 48_000.0;
@@ -34,20 +41,65 @@ pub fn bundle_path() -> PathBuf {
     target.join("bundled/Fulcrum.clap")
 }
 
-struct Shared;
+/// What the plugin asked of the host, counted since the instance was created.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Requests {
+    /// `clap_host.request_restart` calls.
+    pub restarts: u32,
+    /// `clap_host_latency.changed` calls from within `clap_plugin.activate`.
+    pub latency_changes_in_activate: u32,
+    /// `clap_host_latency.changed` calls at any other time (a breach of the CLAP spec).
+    pub latency_changes_outside_activate: u32,
+}
+
+#[derive(Default)]
+struct Shared {
+    /// Set while the host is in `clap_plugin.activate`.
+    activating: AtomicBool,
+    /// The plugin asked for `on_main_thread`.
+    callback_requested: AtomicBool,
+    restarts: AtomicU32,
+    latency_in_activate: AtomicU32,
+    latency_outside_activate: AtomicU32,
+}
 
 impl SharedHandler<'_> for Shared {
-    fn request_restart(&self) {}
+    fn request_restart(&self) {
+        self.restarts.fetch_add(1, Ordering::SeqCst);
+    }
     fn request_process(&self) {}
-    fn request_callback(&self) {}
+    fn request_callback(&self) {
+        self.callback_requested.store(true, Ordering::SeqCst);
+    }
+}
+
+struct MainThread<'a> {
+    shared: &'a Shared,
+}
+
+impl<'a> MainThreadHandler<'a> for MainThread<'a> {}
+
+impl HostLatencyImpl for MainThread<'_> {
+    fn changed(&self) {
+        let count = if self.shared.activating.load(Ordering::SeqCst) {
+            &self.shared.latency_in_activate
+        } else {
+            &self.shared.latency_outside_activate
+        };
+        count.fetch_add(1, Ordering::SeqCst);
+    }
 }
 
 struct TestHost;
 
 impl HostHandlers for TestHost {
     type Shared<'a> = Shared;
-    type MainThread<'a> = ();
+    type MainThread<'a> = MainThread<'a>;
     type AudioProcessor<'a> = ();
+
+    fn declare_extensions(builder: &mut HostExtensions<Self>, _shared: &Self::Shared<'_>) {
+        builder.register::<HostLatency>();
+    }
 }
 
 /// A parameter as the plugin describes it.
@@ -80,8 +132,11 @@ pub enum Ev {
     On(u8, f64),
     /// A key comes up.
     Off(u8),
-    /// A parameter takes a plain value.
+    /// A parameter takes a plain value (an event without a cookie).
     Set(u32, f64),
+    /// A parameter takes a plain value, in an event that carries the cookie the plugin
+    /// gave in the parameter's info.
+    SetWithCookie(u32, f64),
     /// A raw MIDI 1 message.
     Midi([u8; 3]),
 }
@@ -118,10 +173,23 @@ pub struct Plugin {
     instance: PluginInstance<TestHost>,
     params: PluginParams,
     state: PluginState,
+    latency: Option<PluginLatency>,
     _entry: PluginEntry,
 }
 
 impl Plugin {
+    /// Loads the bundle at [`bundle_path`] and creates an instance of Fulcrum; panics
+    /// with what to do if there is no bundle, or with the error.
+    pub fn load_bundle() -> Self {
+        let path = bundle_path();
+        assert!(
+            path.exists(),
+            "no bundle at {}: run `cargo xtask bundle fulcrum-plugin` first",
+            path.display()
+        );
+        Self::load(&path).unwrap_or_else(|e| panic!("loading {}: {e}", path.display()))
+    }
+
     /// Loads the bundle and creates an instance of Fulcrum.
     pub fn load(path: &Path) -> Result<Self, AnyError> {
         let host_info = HostInfo::new("fulcrum-clap-host", "Fulcrum", "", "0.1.0")?;
@@ -132,13 +200,57 @@ impl Plugin {
             .find(|d| d.id().is_some_and(|id| id.to_bytes() == PLUGIN_ID.as_bytes()))
             .ok_or("Fulcrum is not in the bundle")?;
         let id = descriptor.id().ok_or("no ID")?.to_owned();
-        let mut instance =
-            PluginInstance::<TestHost>::new(|_| Shared, |_| (), &entry, &id, &host_info)?;
+        let mut instance = PluginInstance::<TestHost>::new(
+            |_| Shared::default(),
+            |shared| MainThread { shared },
+            &entry,
+            &id,
+            &host_info,
+        )?;
         let shared = instance.plugin_shared_handle();
         let params = shared.get_extension::<PluginParams>().ok_or("no params extension")?;
         let state = shared.get_extension::<PluginState>().ok_or("no state extension")?;
+        let latency = shared.get_extension::<PluginLatency>();
         let _ = instance.plugin_handle();
-        Ok(Self { instance, params, state, _entry: entry })
+        Ok(Self { instance, params, state, latency, _entry: entry })
+    }
+
+    /// The latency the plugin reports now (`clap_plugin_latency.get`), samples; `None`
+    /// if it has no latency extension.
+    pub fn latency(&mut self) -> Option<u32> {
+        let latency = self.latency?;
+        Some(latency.get(&self.instance.plugin_handle()))
+    }
+
+    /// What the plugin has asked of the host so far.
+    pub fn requests(&self) -> Requests {
+        self.instance.access_shared_handler(|s| Requests {
+            restarts: s.restarts.load(Ordering::SeqCst),
+            latency_changes_in_activate: s.latency_in_activate.load(Ordering::SeqCst),
+            latency_changes_outside_activate: s.latency_outside_activate.load(Ordering::SeqCst),
+        })
+    }
+
+    /// Runs the plugin's `on_main_thread` if it asked for it, as a host's event loop does.
+    pub fn run_main_thread_callbacks(&mut self) {
+        let asked = self
+            .instance
+            .access_shared_handler(|s| s.callback_requested.swap(false, Ordering::SeqCst));
+        if asked {
+            self.instance.call_on_main_thread_callback();
+        }
+    }
+
+    /// The cookie the plugin gives each parameter in its info.
+    fn cookies(&mut self) -> HashMap<u32, Cookie> {
+        let handle = self.instance.plugin_handle();
+        let mut buffer = ParamInfoBuffer::new();
+        (0..self.params.count(&handle))
+            .filter_map(|i| {
+                let info = self.params.get_info(&handle, i, &mut buffer)?;
+                Some((info.id.get(), info.cookie))
+            })
+            .collect()
     }
 
     /// The descriptor's name and features, as `(name, features)`.
@@ -207,15 +319,34 @@ impl Plugin {
     }
 
     /// Renders `frames` frames (first channel of a stereo output) with `events` (frame,
-    /// event), sorted by frame, in blocks of [`BLOCK`] on an audio thread. Activates the
-    /// plugin for the render and deactivates it after.
+    /// event), sorted by frame, in blocks of [`BLOCK`] on an audio thread at [`FS_HZ`].
+    /// Activates the plugin for the render and deactivates it after.
     pub fn render(&mut self, frames: usize, events: &[(usize, Ev)]) -> Result<Vec<f32>, AnyError> {
+        self.render_at(FS_HZ, frames, events)
+    }
+
+    /// [`render`](Self::render) at `sample_rate_hz`. After deactivating, runs the
+    /// main-thread callback the plugin asked for during the render, if any.
+    pub fn render_at(
+        &mut self,
+        sample_rate_hz: f64,
+        frames: usize,
+        events: &[(usize, Ev)],
+    ) -> Result<Vec<f32>, AnyError> {
         let config = PluginAudioConfiguration {
-            sample_rate: FS_HZ,
+            sample_rate: sample_rate_hz,
             min_frames_count: 1,
             max_frames_count: BLOCK as u32,
         };
-        let processor = self.instance.activate(|_, _| (), config)?;
+        let cookies = if events.iter().any(|(_, e)| matches!(e, Ev::SetWithCookie(..))) {
+            self.cookies()
+        } else {
+            HashMap::new()
+        };
+        self.instance.access_shared_handler(|s| s.activating.store(true, Ordering::SeqCst));
+        let activated = self.instance.activate(|_, _| (), config);
+        self.instance.access_shared_handler(|s| s.activating.store(false, Ordering::SeqCst));
+        let processor = activated?;
         let (processor, out) = std::thread::scope(|s| {
             s.spawn(move || -> Result<_, String> {
                 let mut processor = processor.start_processing().map_err(|e| e.to_string())?;
@@ -244,6 +375,13 @@ impl Plugin {
                                 Pckn::match_all(),
                                 v,
                             )),
+                            Ev::SetWithCookie(id, v) => {
+                                let event =
+                                    ParamValueEvent::new(t, ClapId::new(id), Pckn::match_all(), v);
+                                let cookie = cookies.get(&id).copied().unwrap_or_default();
+                                // SAFETY: the cookie is the one the plugin gave for `id`.
+                                in_events.push(&unsafe { event.with_cookie(cookie) });
+                            }
                             Ev::Midi(data) => in_events.push(&MidiEvent::new(t, 0, data)),
                         }
                         next += 1;
@@ -277,6 +415,7 @@ impl Plugin {
             .map_err(|_| "the audio thread panicked".to_string())?
         })?;
         self.instance.deactivate(processor);
+        self.run_main_thread_callbacks();
         Ok(out)
     }
 }

@@ -9,13 +9,7 @@ use fulcrum_clap_host::{Ev, FS_HZ, Param, Plugin, bundle_path};
 use fulcrum_core::analysis::pitch_hz;
 
 fn plugin() -> Plugin {
-    let path = bundle_path();
-    assert!(
-        path.exists(),
-        "no bundle at {}: run `cargo xtask bundle fulcrum-plugin` first",
-        path.display()
-    );
-    Plugin::load(&path).unwrap_or_else(|e| panic!("loading {}: {e}", path.display()))
+    Plugin::load_bundle()
 }
 
 fn frames(s: f64) -> usize {
