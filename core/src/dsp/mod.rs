@@ -1,11 +1,13 @@
 //! Small signal-processing parts shared by the source, the tracts and the voice.
 
 mod decimate;
+mod delay;
 pub mod fastmath;
 pub mod fft;
 mod noise;
 mod smooth;
 
 pub use decimate::Decimator;
+pub use delay::{DelayLine, MAX_DELAY_SAMPLES};
 pub use noise::Noise;
 pub use smooth::{Glide, OnePole, smoothing_coefficient};

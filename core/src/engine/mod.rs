@@ -49,6 +49,11 @@ pub struct Engine {
 impl Engine {
     /// An engine at `fs_hz` with [`MAX_VOICES`] voices built, `patch.voices` of them
     /// playable. Allocates everything it will ever use.
+    ///
+    /// Any rate a host may run at is accepted, 1 kHz to 768 kHz
+    /// ([`SAMPLE_RATE_RANGE_HZ`](crate::tract::SAMPLE_RATE_RANGE_HZ)), fractional ones
+    /// included: the tube runs at a whole multiple of the rate of at least 80 kHz, and
+    /// below 8 kHz the formant filter at one of at least 8 kHz.
     pub fn new(patch: Patch, fs_hz: f64) -> Result<Self, VoiceError> {
         let patch = patch.sanitized(&Patch::default());
         let first = Voice::new(&patch, fs_hz, VOICE_SEED)?;
@@ -82,16 +87,19 @@ impl Engine {
         &self.voices
     }
 
-    /// The delay the discrete-time processing adds between an event and its sound with
-    /// the patch in use, host samples, at low frequencies (see [`Voice::delay_samples`]).
-    /// It follows the patch's quality and tract.
+    /// The delay between an event and its sound with the patch in use, host samples, at
+    /// low frequencies (see [`Voice::delay_samples`]): the discrete-time processing of the
+    /// patch's quality and tract and the pad that lines it up with
+    /// [`latency_samples`](Self::latency_samples), within half a sample of it.
     pub fn delay_samples(&self) -> f64 {
         // Every voice has the patch's quality and tract.
         self.voices.first().map_or(0.0, Voice::delay_samples)
     }
 
-    /// [`delay_samples`](Self::delay_samples) rounded to whole samples: the latency to
-    /// report to a host.
+    /// The latency to report to a host at this engine's sample rate, whole samples: that of
+    /// the slowest quality and tract ([`Voice::latency_samples`]). It is the same for every
+    /// patch, so a host is told it once, when the engine is built, and a change of quality
+    /// or tract never changes it.
     pub fn latency_samples(&self) -> u32 {
         self.voices.first().map_or(0, Voice::latency_samples)
     }
@@ -365,10 +373,24 @@ const SILENT_CONTROLS: VoiceControls = VoiceControls {
 };
 
 /// The engine's output for the voices' sum `out_pa` at `gain`: full scale is
-/// [`OUTPUT_FULL_SCALE_PA`], limited to ±[`OUTPUT_LIMIT`].
+/// [`OUTPUT_FULL_SCALE_PA`], limited to ±[`OUTPUT_LIMIT`], and a magnitude below
+/// [`SILENCE`] is 0.
 #[inline]
 fn output_sample(gain: f64, out_pa: f64) -> f64 {
-    (gain * out_pa / OUTPUT_FULL_SCALE_PA).clamp(-OUTPUT_LIMIT, OUTPUT_LIMIT)
+    flush_to_silence((gain * out_pa / OUTPUT_FULL_SCALE_PA).clamp(-OUTPUT_LIMIT, OUTPUT_LIMIT))
+}
+
+/// The smallest output magnitude that is not silence, relative to full scale: the
+/// smallest normal `f32` (1.2e−38, −758 dBFS). A ringing tract that decays for hundreds
+/// of milliseconds before its voice sleeps (at a low sample rate, or at −60 dB of gain)
+/// would otherwise hand a host subnormal samples, which are slow to compute with and
+/// which hosts' validators reject.
+pub const SILENCE: f64 = f32::MIN_POSITIVE as f64;
+
+/// `x`, or 0 if its magnitude is below [`SILENCE`].
+#[inline]
+fn flush_to_silence(x: f64) -> f64 {
+    if x.abs() < SILENCE { 0.0 } else { x }
 }
 
 /// Voices whose source steps [`Engine::process`] interleaves.

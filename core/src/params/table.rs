@@ -78,9 +78,10 @@ fn pick<T: Copy>(all: &[T], v: f64) -> T {
     all[(v as usize).min(all.len() - 1)]
 }
 
-/// The index of `x` in `all`, as a value.
+/// The index of `x` in `all`, as a value; NaN for a value that is none of them (a
+/// patch built by hand can hold one), which no row accepts, so validation replaces it.
 fn index<T: PartialEq>(all: &[T], x: &T) -> f64 {
-    all.iter().position(|a| a == x).unwrap_or(0) as f64
+    all.iter().position(|a| a == x).map_or(f64::NAN, |i| i as f64)
 }
 
 /// Smoothing of the continuous controls of the glottis, the tract, the breath and the
