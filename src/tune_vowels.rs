@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use fulcrum_core::vowel::tune;
+use fulcrum_core::offline::tune;
 
 use crate::atomic::AtomicFile;
 

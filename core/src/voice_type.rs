@@ -8,9 +8,24 @@
 //! the formants smoothly from one group's to the next.
 
 use crate::glottis::GlottisParams;
-use crate::vowel::tune::TRACT_LENGTHS_CM;
 use crate::vowel::{FormantTarget, Speaker, TunedShapes, Vowel, VowelData};
 use core::fmt;
+
+/// Tract length of each voice's tuned shapes, cm, by [`Speaker::index`]. The man's is
+/// the instrument's default ([`DEFAULT_TRACT_LENGTH_CM`]); the woman's and the child's are
+/// the man's scaled by the mean ratio of their formants to the men's over all thirty
+/// formants of Peterson & Barney's table (0.862 and 0.742: 14.7 and 12.6 cm), the length
+/// of a tract that gave their formants by uniform scaling alone (Fant 1966, "A note on
+/// vocal tract size factors and non-uniform F-pattern scalings", STL-QPSR 7(4):22–30).
+/// The formants of real women and children do not scale uniformly (Fant 1966; the
+/// pharynx grows more than the mouth at puberty in males, Fitch & Giedd 1999, JASA
+/// 106(3):1511–1522): what is left, the tuner puts into the shapes.
+pub const TRACT_LENGTHS_CM: [f64; 3] = [17.0, 14.7, 12.6];
+
+/// F4 and F5 of a man's tract, Hz: the fourth and fifth resonances `(2k − 1)·c/(4L)` of a
+/// uniform tube of L = 17.5 cm with c = 350 m/s (Fant 1960), the neutral values above
+/// the vowel table that the formant filter adds ("higher-pole correction").
+pub const DEFAULT_HIGHER_FORMANTS_HZ: [f64; 2] = [3500.0, 4500.0];
 
 /// Mean F0 of each speaker group across the vowels, Hz, by [`Speaker::index`]:
 /// Peterson & Barney (1952), men 131, women 223, children 264 Hz.
@@ -115,11 +130,11 @@ impl VoiceType {
     }
 
     /// F4 and F5 of the formant filter, Hz: the man's
-    /// ([`crate::tract::DEFAULT_HIGHER_FORMANTS_HZ`]) scaled by the ratio of the tract
+    /// ([`DEFAULT_HIGHER_FORMANTS_HZ`]) scaled by the ratio of the tract
     /// lengths, as a uniform tube's resonances scale.
     pub fn higher_formants_hz(self) -> [f64; 2] {
         let scale = TRACT_LENGTHS_CM[0] / self.tract_length_cm();
-        crate::tract::DEFAULT_HIGHER_FORMANTS_HZ.map(|f| f * scale)
+        DEFAULT_HIGHER_FORMANTS_HZ.map(|f| f * scale)
     }
 
     /// The mean speaking F0 of the voice, Hz ([`MEAN_F0_HZ`], mixed geometrically).

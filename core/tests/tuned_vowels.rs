@@ -1,6 +1,6 @@
 //! The tuned vowels: the tube's shapes for men, women and children (issue 16).
 //!
-//! The shapes come from `fulcrum tune-vowels` (`fulcrum_core::vowel::tune`); here they
+//! The shapes come from `fulcrum tune-vowels` (`fulcrum_core::offline::tune`); here they
 //! are checked as the tube sounds them, by its impulse response and the project's
 //! formant measurement (`fulcrum_core::offline::formant_measure`), against Peterson & Barney's
 //! targets. Run with `-- --nocapture` for the measured tables.
@@ -9,9 +9,9 @@ use fulcrum_core::VoiceType;
 use fulcrum_core::engine::{Engine, Event};
 use fulcrum_core::offline::analysis::pitch_hz;
 use fulcrum_core::offline::formant_measure::{impulse_response, lpc_formants_hz, resonances_hz};
+use fulcrum_core::offline::tune::{self, AREA_BOUNDS_CM2};
 use fulcrum_core::tract::{ShapeSet, Tract, TractKind, TractParams, Tube};
 use fulcrum_core::voice::{Patch, midi_to_hz};
-use fulcrum_core::vowel::tune::{self, AREA_BOUNDS_CM2};
 use fulcrum_core::vowel::{Speaker, TunedShapes, Vowel, VowelData};
 
 mod common;

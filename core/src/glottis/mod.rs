@@ -232,19 +232,29 @@ impl Glottis {
         Ok(())
     }
 
-    /// Replaces every parameter (checked; unchanged on error). Never allocates.
-    ///
-    /// Parameters equal to those in use but for Ps cost what [`set_param`](Self::set_param)
-    /// of Ps does; equal ones, a comparison.
+    /// Replaces every parameter with values checked where they entered (the engine's
+    /// controls, each a glide between two checked values): [`set_params`](Self::set_params)
+    /// without the range checks, which the per-sample path has no need to repeat.
     #[inline]
-    pub fn set_params(&mut self, params: GlottisParams) -> Result<(), ParamError> {
+    pub fn set_checked_params(&mut self, params: GlottisParams) {
         let same_but_ps = GlottisParams { ps_pa: self.params.ps_pa, ..params };
         if same_but_ps == self.params {
-            return self.set_param(ParamId::Ps, params.ps_pa);
+            if params.ps_pa != self.params.ps_pa {
+                self.params.ps_pa = params.ps_pa;
+                self.aero.set_pressure(&self.params);
+                self.lines.set_pressure(params.ps_pa);
+            }
+            return;
         }
-        params.validate()?;
         self.params = params;
         self.set_aero();
+    }
+
+    /// Replaces every parameter (checked; unchanged on error). Never allocates.
+    #[inline]
+    pub fn set_params(&mut self, params: GlottisParams) -> Result<(), ParamError> {
+        params.validate()?;
+        self.set_checked_params(params);
         Ok(())
     }
 

@@ -7,3 +7,5 @@ pub mod formant_measure;
 pub mod paper;
 pub mod preset;
 pub mod simulate;
+pub mod tube_response;
+pub mod tune;

@@ -28,10 +28,7 @@ pub const MIN_FORMANT_RATE_HZ: f64 = 8_000.0;
 /// Resonators in the cascade: F1–F3 from the vowel table and two fixed higher ones.
 pub const RESONATORS: usize = 5;
 
-/// F4 and F5, Hz: the fourth and fifth resonances `(2k − 1)·c/(4L)` of a uniform tube of
-/// L = 17.5 cm with c = 350 m/s (Fant 1960), the neutral values above the vowel table;
-/// they shape the spectrum above F3 (the "higher-pole correction" of a cascade).
-pub const DEFAULT_HIGHER_FORMANTS_HZ: [f64; 2] = [3500.0, 4500.0];
+pub use crate::voice_type::DEFAULT_HIGHER_FORMANTS_HZ;
 
 /// Formant bandwidth from Hawks & Miller (1995), J. Acoust. Soc. Am. 97(2):1343–1344,
 /// eq. (1): a fifth-order polynomial in the formant frequency `f_hz`, one below and one

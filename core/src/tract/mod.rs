@@ -51,8 +51,9 @@
 
 mod formant;
 mod radiation;
-mod response;
 mod tube;
+
+pub(crate) use tube::TubeView;
 
 pub use formant::{
     DEFAULT_HIGHER_FORMANTS_HZ, FormantFilter, FormantParams, HAWKS_MILLER_REFERENCE_F0_HZ,
@@ -197,7 +198,7 @@ pub enum ShapeSet {
     #[default]
     Mri,
     /// The MRI shapes tuned to the voice's Peterson & Barney targets
-    /// ([`crate::vowel::tune`]), mixed between the groups for sizes between them.
+    /// ([`crate::offline::tune`]), mixed between the groups for sizes between them.
     Tuned,
 }
 

@@ -3,7 +3,6 @@
 //! how it stays independent of the sample rate.
 
 use super::radiation::{Differentiator, LipModel, LipReflection, Radiation};
-use super::response::TubeView;
 use super::{SMOOTHING_TIME_S, TractError, check_rate, smoothing_coefficient};
 use crate::dsp::Decimator;
 use crate::vowel::{AreaFunction, mean_section_log_area};
@@ -15,6 +14,32 @@ pub const DEFAULT_SPEED_OF_SOUND_M_PER_S: f64 = 350.0;
 /// Default tract length, cm: an adult male tract of about 17 cm (Fant 1960); the MRI
 /// vowels of Story (2008) measure 16.1–19.6 cm, 17.1 cm for /ɑ/.
 pub const DEFAULT_TRACT_LENGTH_CM: f64 = 17.0;
+
+// The man's voice type is the default tract.
+const _: () = assert!(DEFAULT_TRACT_LENGTH_CM == crate::voice_type::TRACT_LENGTHS_CM[0]);
+
+/// What the frequency-domain model reads from a [`Tube`] (`offline::tube_response`): its coefficients as they are.
+#[derive(Clone, Debug)]
+pub(crate) struct TubeView<'a> {
+    /// Reflection and transmission of junctions 1..n (index 0 unused), loss included.
+    pub k: &'a [f64],
+    pub t: &'a [f64],
+    /// Fraction of a section added at the glottis end.
+    pub frac: f64,
+    /// Per-step loss gain.
+    pub loss_gain: f64,
+    pub glottal_reflection: f64,
+    /// Gain from U to the wave leaving the glottis.
+    pub inject: f64,
+    pub inv_sqrt_z_last: f64,
+    /// The lip reflection `(b0 + b1·z⁻¹)/(1 + a1·z⁻¹)`.
+    pub lips: (f64, f64, f64),
+    /// Internal rate, Hz, and its multiple of the host rate.
+    pub rate_hz: f64,
+    pub factor: usize,
+    /// The decimator's impulse response at the internal rate (empty without one).
+    pub decimator: Vec<f64>,
+}
 
 /// Shortest and longest tract lengths accepted, cm (a small child's to beyond the
 /// longest adult tracts).
@@ -39,8 +64,7 @@ pub const DEFAULT_LOSS_BANDWIDTH_HZ: f64 = 10.0;
 /// 0.37–0.45 cm sections of the MRI area functions.
 pub const MIN_INTERNAL_RATE_HZ: f64 = 80_000.0;
 
-/// Most sections an area function handed to the tube may have.
-pub const MAX_SHAPE_SECTIONS: usize = 256;
+pub use crate::vowel::MAX_SHAPE_SECTIONS;
 
 /// The tube's physical parameters.
 #[derive(Clone, Copy, Debug, PartialEq)]

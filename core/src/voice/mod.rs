@@ -778,8 +778,8 @@ impl Voice {
             self.level_cache = LevelCache { inputs, l_m };
         }
         glottis.l_m = self.level_cache.l_m;
-        // Controls are checked by the engine; an invalid one leaves the last value.
-        let _ = self.source.set_params(glottis);
+        // The engine checked the controls where they entered; the length stays in range.
+        self.source.set_checked_params(glottis);
         let steps = self.source.begin(&SourceControl { f0_hz, ps_pa, swing_m });
         Begun::Source(SourceSample {
             steps,

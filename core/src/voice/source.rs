@@ -558,17 +558,24 @@ impl VoiceSource {
 
     /// Replaces the fold's parameters (Ps is carried by the control). Never allocates.
     pub fn set_params(&mut self, params: GlottisParams) -> Result<(), crate::glottis::ParamError> {
-        self.fold.glottis.set_params(params)?;
+        params.validate()?;
+        self.set_checked_params(params);
+        Ok(())
+    }
+
+    /// [`set_params`](Self::set_params) for values checked where they entered: the
+    /// voice's per-sample path, whose controls the engine checked once.
+    #[inline]
+    pub(crate) fn set_checked_params(&mut self, params: GlottisParams) {
+        self.fold.glottis.set_checked_params(params);
         if self.fade > 0.0 {
-            // Valid for one fold, valid for the other.
-            let _ = self.fading.glottis.set_params(params);
+            self.fading.glottis.set_checked_params(params);
         }
         let old = &self.settings.params;
         if (params.k_n_per_m, params.m_kg) != (old.k_n_per_m, old.m_kg) {
             self.f_linear_hz = linear_frequency_hz(&params);
         }
         self.settings.params = params;
-        Ok(())
     }
 
     /// Switches the exit law with a crossfade of [`MODEL_CROSSFADE_S`].

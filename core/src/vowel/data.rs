@@ -5,6 +5,10 @@ use super::{Speaker, Vowel};
 use core::fmt;
 use std::sync::OnceLock;
 
+/// Most sections an area function may have (and a tube lay out): far more than the
+/// 40–46 of the MRI shapes, and a bound for the buffers a tube allocates once.
+pub const MAX_SHAPE_SECTIONS: usize = 256;
+
 /// Area functions, `assets/vowels/area-functions.csv`.
 const AREA_FUNCTIONS_CSV: &str = include_str!("../../../assets/vowels/area-functions.csv");
 
@@ -13,7 +17,7 @@ const FORMANTS_CSV: &str = include_str!("../../../assets/vowels/formants.csv");
 
 /// Area functions tuned to the formant targets, `assets/vowels/tuned-area-functions.csv`
 /// (written by `fulcrum tune-vowels`, see [`super::tune`]).
-pub(super) const TUNED_CSV: &str = include_str!("../../../assets/vowels/tuned-area-functions.csv");
+pub(crate) const TUNED_CSV: &str = include_str!("../../../assets/vowels/tuned-area-functions.csv");
 
 /// What each voice's tuned shapes are, by [`Speaker::index`].
 const TUNED_SOURCES: [&str; 3] = [
@@ -373,7 +377,7 @@ fn parse_tuned(text: &'static str) -> Result<[Vec<AreaFunction>; 3], DataError> 
         let v = row_vowel(f, line, name, ipa, &mut seen[speaker.index()])?;
         let length_m = number(f, line, length, "tract length")? / 100.0;
         let a = area_list(f, line, list)?;
-        if !(2..=crate::tract::MAX_SHAPE_SECTIONS).contains(&a.len()) {
+        if !(2..=MAX_SHAPE_SECTIONS).contains(&a.len()) {
             return Err(err(f, line, format!("{} sections", a.len())));
         }
         let section_length_m = length_m / a.len() as f64;

@@ -3,10 +3,12 @@
 //! ([`FormantTarget`]), parsed from the plain-text tables in `assets/vowels/`.
 
 mod data;
-pub mod tune;
 
+pub(crate) use data::TUNED_CSV;
 pub(crate) use data::mean_section_log_area;
-pub use data::{AreaFunction, DataError, FormantTarget, TunedShapes, VowelData};
+pub use data::{
+    AreaFunction, DataError, FormantTarget, MAX_SHAPE_SECTIONS, TunedShapes, VowelData,
+};
 
 use core::fmt;
 

@@ -61,7 +61,7 @@ fn every_continuous_parameter_acts_on_a_held_note_within_a_control_period() {
         // Every render starts from the defaults.
         let _ = p.render(1, &[(0, Ev::Set(q.id, q.default))]).unwrap();
         tested += 1;
-        assert_eq!(moved[..at], reference[..at], "{} moved before its event", q.name);
+        assert!(moved[..at] == reference[..at], "{} moved before its event", q.name);
         let Some(first) = moved[at..].iter().zip(&reference[at..]).position(|(a, b)| a != b) else {
             failures.push(format!("{} to {to}: the note does not change", q.name));
             continue;

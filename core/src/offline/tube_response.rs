@@ -17,8 +17,8 @@
 //! section), the lips `z·B_{n−1} = g·R(z)·F_{n−1}`, and the radiated pressure
 //! `G·(1 − z⁻¹)·(1 − R(z))·F_{n−1}/√Z_{n−1}`.
 
-use super::tube::Tube;
 use crate::offline::formant_measure::peaks;
+use crate::tract::{Tube, TubeView};
 use core::f64::consts::PI;
 use core::ops::{Add, Div, Mul, Sub};
 
@@ -81,29 +81,6 @@ impl Div for Complex {
             im: (self.im * o.re - self.re * o.im) / d,
         }
     }
-}
-
-/// What the frequency-domain model reads from a [`Tube`]: its coefficients as they are.
-#[derive(Clone, Debug)]
-pub(crate) struct TubeView<'a> {
-    /// Reflection and transmission of junctions 1..n (index 0 unused), loss included.
-    pub k: &'a [f64],
-    pub t: &'a [f64],
-    /// Fraction of a section added at the glottis end.
-    pub frac: f64,
-    /// Per-step loss gain.
-    pub loss_gain: f64,
-    pub glottal_reflection: f64,
-    /// Gain from U to the wave leaving the glottis.
-    pub inject: f64,
-    pub inv_sqrt_z_last: f64,
-    /// The lip reflection `(b0 + b1·z⁻¹)/(1 + a1·z⁻¹)`.
-    pub lips: (f64, f64, f64),
-    /// Internal rate, Hz, and its multiple of the host rate.
-    pub rate_hz: f64,
-    pub factor: usize,
-    /// The decimator's impulse response at the internal rate (empty without one).
-    pub decimator: Vec<f64>,
 }
 
 impl TubeView<'_> {
@@ -236,9 +213,9 @@ impl Tube {
 
 #[cfg(test)]
 mod tests {
-    use super::super::{LipModel, TubeParams};
     use super::*;
     use crate::offline::formant_measure::{impulse_response, resonances_hz};
+    use crate::tract::{LipModel, TubeParams};
     use crate::vowel::{Vowel, VowelData};
 
     /// The model's peaks are the impulse response's, for every MRI vowel at three rates

@@ -24,9 +24,9 @@
 //! [`tuned_table`] writes every voice's shapes as `assets/vowels/tuned-area-functions.csv`
 //! (`fulcrum tune-vowels`); a test checks that the shipped file is what it writes.
 
-use super::data::TUNED_CSV;
-use super::{AreaFunction, DataError, Speaker, Vowel, VowelData};
-use crate::tract::{DEFAULT_TRACT_LENGTH_CM, TractError, Tube, TubeParams};
+use crate::tract::{TractError, Tube, TubeParams};
+pub use crate::voice_type::TRACT_LENGTHS_CM;
+use crate::vowel::{AreaFunction, DataError, Speaker, TUNED_CSV, Vowel, VowelData};
 use core::f64::consts::PI;
 use core::fmt;
 
@@ -51,17 +51,6 @@ pub const MAX_ITERATIONS: usize = 60;
 
 /// Finite-difference step of a component's coefficient.
 const DIFFERENCE_STEP: f64 = 1e-3;
-
-/// Tract length of each voice's tuned shapes, cm, by [`Speaker::index`]. The man's is
-/// the instrument's default ([`DEFAULT_TRACT_LENGTH_CM`]); the woman's and the child's are
-/// the man's scaled by the mean ratio of their formants to the men's over all thirty
-/// formants of Peterson & Barney's table (0.862 and 0.742: 14.7 and 12.6 cm), the length
-/// of a tract that gave their formants by uniform scaling alone (Fant 1966, "A note on
-/// vocal tract size factors and non-uniform F-pattern scalings", STL-QPSR 7(4):22–30).
-/// The formants of real women and children do not scale uniformly (Fant 1966; the
-/// pharynx grows more than the mouth at puberty in males, Fitch & Giedd 1999, JASA
-/// 106(3):1511–1522): what is left, the tuner puts into the shapes.
-pub const TRACT_LENGTHS_CM: [f64; 3] = [DEFAULT_TRACT_LENGTH_CM, 14.7, 12.6];
 
 /// The tract length of `speaker`'s tuned shapes, cm.
 pub const fn tract_length_cm(speaker: Speaker) -> f64 {
@@ -339,6 +328,7 @@ pub const fn shipped_table() -> &'static str {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::tract::DEFAULT_TRACT_LENGTH_CM;
 
     #[test]
     fn the_voice_lengths_are_the_mean_formant_ratios() {
