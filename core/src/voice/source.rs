@@ -136,11 +136,10 @@ impl Quality {
 impl Default for Quality {
     /// 2× oversampling with polyBLAMP corners: the cheapest setting that keeps the energy
     /// between the harmonics of an 880 Hz /ɑ/ through the tube at 44.1 kHz 60 dB below
-    /// the harmonics with both models (measured by `tests/voice.rs`: −77.6 dB for the
-    /// seesaw and −63.0 dB for the surface-wave model, against −58.5 and −51.8 dB at 1×;
-    /// 4× measures −89.6 and −73.1 dB for twice the fold's cost). It is also the tube's
-    /// own rate at 44.1 and 48 kHz, so that there the tube takes the flow undecimated
-    /// (see `Voice::delay_samples`).
+    /// the harmonics with both models (`aliasing_of_an_880_hz_aa_at_44_1_khz` in
+    /// `core/tests/voice.rs` measures every setting; the README lists the figures). It is
+    /// also the tube's own rate at 44.1 and 48 kHz, so that there the tube takes the flow
+    /// undecimated (see `Voice::delay_samples`).
     fn default() -> Self {
         Self { oversampling: 2, blamp: true }
     }
