@@ -79,8 +79,7 @@ pub struct Decimator {
 
 impl Decimator {
     /// A decimator by `factor` (≥ 2). Allocates, and computes the minimum-phase taps: four
-    /// FFTs of `16·len` points rounded up to a power of two (0.5 ms at a factor of 2, 3 ms
-    /// at 8, measured in the test profile).
+    /// FFTs of `16·len` points rounded up to a power of two.
     pub fn new(factor: usize) -> Self {
         let h = minimum_phase(&linear_phase_taps(factor));
         let delay = dc_group_delay(&h);

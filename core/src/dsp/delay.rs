@@ -2,7 +2,7 @@
 //! latency of its slowest (see `Voice::delay_samples`).
 
 /// Longest delay a [`DelayLine`] holds, samples. The voice's settings differ by at most
-/// about three samples at any rate (`tests/voice.rs` measures them), so a pad never
+/// about three samples at any rate (`core/tests/voice.rs` measures them), so a pad never
 /// needs more.
 pub const MAX_DELAY_SAMPLES: usize = 15;
 

@@ -184,12 +184,11 @@ impl fmt::Display for TractKind {
 
 /// Which area functions the tube sings.
 ///
-/// The default is still the MRI set: with the tuned set, two reliability tests of
-/// `tests/voice.rs` fail (an 880 Hz /ɑ/ at 44.1 kHz through the surface-wave source at
-/// 2× has −57.1 dB of energy away from its harmonics against the −60 dB target: the
-/// tuned /ɑ/ has its F2 at Peterson & Barney's 1090 Hz, on the source's alias line at
-/// 88.2 − 99·0.88 = 1.08 kHz, where the MRI /ɑ/'s lay at 941 Hz; and the 65th note's
-/// step ratio is 1.54 against 1.5).
+/// The default is still the MRI set: with the tuned set, two tests of
+/// `core/tests/voice.rs` fail, the aliasing of an 880 Hz /ɑ/ at 44.1 kHz through the
+/// surface-wave source at 2× (the tuned /ɑ/ has its F2 at Peterson & Barney's 1090 Hz, on
+/// the source's alias line at 88.2 − 99·0.88 = 1.08 kHz, where the MRI /ɑ/'s lies lower)
+/// and the step of the 65th note's steal.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
 pub enum ShapeSet {
     /// The MRI shapes of one man (Story 2008; Story, Titze & Hoffman 1996), as

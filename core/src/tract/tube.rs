@@ -51,7 +51,7 @@ pub const TRACT_LENGTH_RANGE_CM: (f64, f64) = (8.0, 25.0);
 /// 0.85 adds 53 Hz at L = 17 cm, so that with [`DEFAULT_LOSS_BANDWIDTH_HZ`] the first
 /// formants are about 63 Hz wide, a little above the 37–59 Hz that the formula of Hawks &
 /// Miller (1995) gives for the vowel table, and the ring of a released note dies away
-/// 90 dB within 50 ms (`tests/voice.rs`). (Pink Trombone's 0.75 would add 94 Hz.)
+/// 90 dB within 50 ms (`core/tests/voice.rs`). (Pink Trombone's 0.75 would add 94 Hz.)
 pub const DEFAULT_GLOTTAL_REFLECTION: f64 = 0.85;
 
 /// Default propagation loss, expressed as the bandwidth it adds to every resonance, Hz:

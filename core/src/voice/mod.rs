@@ -468,9 +468,9 @@ impl Voice {
     /// (undecimated at its own rate, or decimated) crossfades to the other tube, which
     /// starts on the new way, while it fades out on the old one. Switched on the sounding
     /// tube, the flow into it would jump by the 1.7 samples between the two ways' delays,
-    /// and its output by its pad's change (together, a click 1.8 times the steady note's
-    /// largest step from 4× to 2× at 48 kHz, `quality_switches_do_not_click` in
-    /// `tests/voice.rs` before the crossfade). Any other tract, and a sleeping voice's
+    /// and its output by its pad's change (together, a click that
+    /// `quality_switches_do_not_click` in `core/tests/voice.rs` finds without the
+    /// crossfade). Any other tract, and a sleeping voice's
     /// tube, takes the new way at once; the pads keep its output within half a sample of
     /// where it was.
     fn follow_quality(&mut self) {
@@ -502,11 +502,8 @@ impl Voice {
     /// What the physics takes, the sound's travel through the tube (L/c, 0.49 ms at 17 cm)
     /// and the build-up of its resonances, belongs to the instrument and is not counted. A
     /// tube that runs at the source's rate takes the flow undecimated
-    /// ([`VoiceSource::own_rate_delay_samples`]), the other tracts decimated. With the
-    /// default quality (2×): 1.4 samples through the tube at 44.1 and 48 kHz (its internal
-    /// rate is the source's), 1.6 at 96 kHz, 1.6 through the formant filter at any rate
-    /// (measured from the output by `tests/voice.rs`); two decimators in series made it
-    /// 3.0 at 48 kHz, and linear-phase ones 47.5.
+    /// ([`VoiceSource::own_rate_delay_samples`]), the other tracts decimated.
+    /// `core/tests/voice.rs` measures every setting's delay from the output.
     pub fn processing_delay_samples(&self, oversampling: usize, kind: TractKind) -> f64 {
         // Every tract of a kind has the same delay.
         let slot = slot_of(kind, self.tube_index);

@@ -594,8 +594,8 @@ impl VoiceSource {
     /// ([`Decimator::resume_from`]), or, coming from no oversampling, starts as if the flow
     /// had stood at its latest value: the glottal flow has a large mean, and a decimator
     /// starting from silence would ramp from 0 to it within two samples, a step of the
-    /// flow that the tract radiates as a click on a sounding note (42 times the largest
-    /// step of the steady note, `tests/voice.rs`).
+    /// flow that the tract radiates as a click on a sounding note
+    /// (`quality_switches_do_not_click` in `core/tests/voice.rs`).
     pub fn set_quality(&mut self, quality: Quality) {
         if quality == self.settings.quality {
             return;
