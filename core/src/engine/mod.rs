@@ -5,9 +5,9 @@
 //! whole engine may run in an audio callback. Events take effect between two samples: a
 //! host splits its block at each event's offset and calls [`Engine::process`] on the
 //! pieces. Controls move once per control period aligned to the absolute sample index
-//! ([`controls`]), so the output does not depend on where a host splits its blocks.
+//! (`controls`), so the output does not depend on where a host splits its blocks.
 //!
-//! The parts: [`notes`] keeps the keys held and picks voices, [`controls`] smooths the
+//! The parts: `notes` keeps the keys held and picks voices, `controls` smooths the
 //! live controls, and this module schedules events and renders.
 
 mod controls;
