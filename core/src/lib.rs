@@ -14,7 +14,8 @@ pub mod voice;
 pub mod voice_type;
 pub mod vowel;
 
-// The parameter table, which both halves read.
+// The parameter table, which both halves read: its rows, and the table made of them.
+mod param_rows;
 pub mod params;
 
 // Offline: measurements, the paper's cases, simulations, preset files.

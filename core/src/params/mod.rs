@@ -1,11 +1,12 @@
 //! The parameter table: every setting of the instrument, described once.
 //!
-//! [`TABLE`] (rows in [`table`]) is the single source of truth for each parameter's
-//! stable id, display name, preset and command-line key, unit, range, default, scale,
-//! smoothing, whether it may be modulated per note, and the version that added it. The
-//! [`Patch`] reads and writes its fields through the rows, and everything else is
-//! generated from them or reads them: validation ([`Patch::sanitized`]), preset files,
-//! the plugin's host parameters, the command line's `--param` and its help, the
+//! [`TABLE`] (made in [`table`] from the rows of `crate::param_rows`, one row per
+//! parameter) is the single source of truth for each parameter's patch field, stable id,
+//! display name, preset and command-line key, unit, range, default, scale, smoothing,
+//! whether it may be modulated per note, and the version that added it. The [`Patch`]
+//! struct is made from the same rows and read and written through them, and everything
+//! else is generated from them or reads them: validation ([`Patch::sanitized`]), preset
+//! files, the plugin's host parameters, the command line's `--param` and its help, the
 //! README's parameter table ([`markdown_table`]) and the editor's controls.
 //!
 //! Values cross the table as `f64` in the units of the row's `unit` (SI, or the unit the

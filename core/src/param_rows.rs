@@ -1,0 +1,345 @@
+//! The rows of the parameter table, in the order hosts list them: one row per parameter,
+//! the single place where a parameter is declared.
+//!
+//! [`param_rows!`] hands the rows to a generating macro: `params` makes the table
+//! ([`crate::params::TABLE`], with each row's reads and writes of its patch field) from
+//! them, and `voice` the [`Patch`](crate::voice::Patch) struct, so that a parameter is its
+//! row and nothing else. A row names its `field` of the patch first: `name: Type` for a
+//! field of its own, `glottis.name` for a field of the fold's
+//! [`GlottisParams`](crate::glottis::GlottisParams), which the physics defines. The
+//! names a row uses (choice lists, smoothing times, display helpers) are those of
+//! `params::table`, where the rows are made into the table; a field's type converts to
+//! and from the table's `f64` through `params::ParamValue`.
+//!
+//! A row's `id`, `key`, range, scale and choices never change once released: hosts and
+//! saved states refer to them (ranges may only widen at the ends, choices only grow at
+//! the end). Defaults cite their sources in `help`. The fields come in this order in
+//! every row, as the generators read them by position.
+//!
+//! This module uses nothing, so that both `params` and `voice` can read it without
+//! depending on each other.
+
+/// Calls `$generate! { Variant { field: …, id: …, … } … }` with every row.
+macro_rules! param_rows {
+    ($generate:ident) => {
+        $generate! {
+            Model {
+                field: model: Model,
+                id: "model", key: "model", name: "Model",
+                help: "Exit law: the seesaw of eq. (4) or the surface wave of eq. (14); a change crossfades.",
+                group: Group::Glottis, unit: "", min: 0.0, max: last(MODELS), default: 0.0,
+                kind: Kind::Choice(MODELS), display: plain("", 0), smoothing_s: 0.0,
+                per_note: false, host: true, since: V0_1,
+            }
+            X0 {
+                field: glottis.x0_m,
+                id: "x0", key: "x0", name: "Fulcrum X0",
+                help: "X0, the fulcrum's position in eq. (4); the paper's Section 4 value, 0.04 cm.",
+                group: Group::Glottis, unit: "m", min: -1e-3, max: 3e-3, default: 0.04e-2,
+                kind: LINEAR, display: Display::scaled(" mm", 1e3, 3), smoothing_s: GLIDE_S,
+                per_note: true, host: true, since: V0_1,
+            }
+            R {
+                field: glottis.r,
+                id: "r", key: "r", name: "Ratio r",
+                help: "r = s/t, how far the exit swings for the entry's swing, eq. (4); Section 4: 1.",
+                group: Group::Glottis, unit: "", min: 0.1, max: 4.0, default: 1.0,
+                kind: skewed(-1.0), display: plain("", 2), smoothing_s: GLIDE_S,
+                per_note: true, host: true, since: V0_1,
+            }
+            K {
+                field: glottis.k_n_per_m,
+                id: "k", key: "k", name: "Stiffness K",
+                help: "K of eq. (1): the fold's character at a note, its pitch in a drone; Table 1: 80 N/m.",
+                group: Group::Glottis, unit: "N/m", min: 10.0, max: 500.0, default: 80.0,
+                kind: skewed(-1.5), display: plain(" N/m", 1), smoothing_s: GLIDE_S,
+                per_note: true, host: true, since: V0_1,
+            }
+            Ps {
+                field: glottis.ps_pa,
+                id: "ps", key: "ps", name: "Subglottal pressure Ps",
+                help: "Ps of eqs. (12)–(13) at full velocity, acting on sounding notes; 800 Pa, the upper lung pressure of speech and singing models (500–800 Pa, Titze 1994).",
+                group: Group::Glottis, unit: "Pa", min: 50.0, max: 3000.0, default: 800.0,
+                kind: skewed(-1.0), display: plain(" Pa", 0), smoothing_s: GLIDE_S,
+                per_note: true, host: true, since: V0_1,
+            }
+            M {
+                field: glottis.m_kg,
+                id: "mass", key: "m", name: "Mass M",
+                help: "M of eq. (1); Table 1: 0.16 g.",
+                group: Group::Glottis, unit: "kg", min: 0.05e-3, max: 1e-3,
+                default: 0.00016, kind: skewed(-1.0),
+                display: Display::scaled(" g", 1e3, 3), smoothing_s: GLIDE_S,
+                per_note: false, host: true, since: V0_1,
+            }
+            B {
+                field: glottis.b_n_s_per_m,
+                id: "damping", key: "b", name: "Damping B",
+                help: "B of eq. (1); with the regulated drive it sets the phonation threshold (Titze 1988). Table 2's surface-wave value, 0.0065 N·s/m.",
+                group: Group::Glottis, unit: "N·s/m", min: 0.0, max: 0.05, default: 0.0065,
+                kind: skewed(-1.0), display: plain(" N·s/m", 4), smoothing_s: GLIDE_S,
+                per_note: false, host: true, since: V0_1,
+            }
+            X01 {
+                field: glottis.x01_m,
+                id: "x01", key: "x01", name: "Rest opening X01",
+                help: "X01, the entry's rest opening in eq. (5); Section 4: 0.0005 cm.",
+                group: Group::Glottis, unit: "m", min: 1e-6, max: 5e-4, default: 0.0005e-2,
+                kind: skewed(-2.5), display: Display::scaled(" mm", 1e3, 3),
+                smoothing_s: GLIDE_S, per_note: false, host: true, since: V0_1,
+            }
+            X02 {
+                field: glottis.x02_m,
+                id: "x02", key: "x02", name: "Rest opening X02",
+                help: "X02, the exit's rest opening in eq. (5); Section 4: 0.0005 cm.",
+                group: Group::Glottis, unit: "m", min: 1e-6, max: 5e-4, default: 0.0005e-2,
+                kind: skewed(-2.5), display: Display::scaled(" mm", 1e3, 3),
+                smoothing_s: GLIDE_S, per_note: false, host: true, since: V0_1,
+            }
+            Tau {
+                field: glottis.tau_s,
+                id: "tau", key: "tau", name: "Mucosal delay τ",
+                help: "τ of eq. (14), the surface wave's travel time; Table 2: 1.18 ms.",
+                group: Group::Glottis, unit: "s", min: 0.0, max: 5e-3, default: 0.00118,
+                kind: LINEAR, display: Display::scaled(" ms", 1e3, 2), smoothing_s: GLIDE_S,
+                per_note: false, host: true, since: V0_1,
+            }
+            L {
+                field: glottis.l_m,
+                id: "l", key: "l", name: "Glottis length L",
+                help: "L of eq. (5); Table 1: 1.4 cm.",
+                group: Group::Glottis, unit: "m", min: 1e-3, max: 0.05, default: 0.014,
+                kind: LINEAR, display: Display::scaled(" cm", 1e2, 2), smoothing_s: GLIDE_S,
+                per_note: false, host: false, since: V0_1,
+            }
+            Rho {
+                field: glottis.rho_kg_per_m3,
+                id: "rho", key: "rho", name: "Air density ρ",
+                help: "ρ of eqs. (8) and (13); Table 1: 1.15 kg/m³.",
+                group: Group::Glottis, unit: "kg/m³", min: 0.1, max: 2.0, default: 1.15,
+                kind: LINEAR, display: plain(" kg/m³", 3), smoothing_s: GLIDE_S,
+                per_note: false, host: false, since: V0_1,
+            }
+            Kt {
+                field: glottis.kt,
+                id: "kt", key: "kt", name: "Pressure coefficient kt",
+                help: "kt of eq. (9); 1.1, the empirical average of Scherer & Titze (1983).",
+                group: Group::Glottis, unit: "", min: 0.1, max: 10.0, default: 1.1,
+                kind: LINEAR, display: plain("", 2), smoothing_s: GLIDE_S, per_note: false,
+                host: false, since: V0_1,
+            }
+            Sm {
+                field: glottis.sm_m2,
+                id: "sm", key: "sm", name: "Driven surface S_M",
+                help: "S_M of eq. (6): fold length 1.4 cm times a male thickness of 0.3 cm (Titze 1988; Story & Titze 1995).",
+                group: Group::Glottis, unit: "m²", min: 1e-8, max: 1e-3, default: 4.2e-5,
+                kind: LINEAR, display: Display::scaled(" cm²", 1e4, 3),
+                smoothing_s: GLIDE_S, per_note: false, host: false, since: V0_1,
+            }
+            Drive {
+                field: drive: Drive,
+                id: "drive", key: "drive", name: "Drive",
+                help: "The seesaw's energy source: regulated aerodynamic negative damping, or the paper's equations alone.",
+                group: Group::Glottis, unit: "", min: 0.0, max: last(DRIVES), default: 0.0,
+                kind: Kind::Choice(DRIVES), display: plain("", 0), smoothing_s: 0.0,
+                per_note: false, host: true, since: V0_1,
+            }
+            Contact {
+                field: contact: Contact,
+                id: "contact", key: "contact", name: "Contact",
+                help: "Closure: the folds seal, or eq. (5) as printed (a leak at contact).",
+                group: Group::Glottis, unit: "", min: 0.0, max: last(CONTACTS),
+                default: 0.0, kind: Kind::Choice(CONTACTS), display: plain("", 0),
+                smoothing_s: 0.0, per_note: false, host: true, since: V0_1,
+            }
+            Tract {
+                field: tract: TractKind,
+                id: "tract", key: "tract", name: "Tract",
+                help: "Kelly-Lochbaum tube, formant filter or none; a change crossfades.",
+                group: Group::Tract, unit: "", min: 0.0, max: last(TRACTS), default: 0.0,
+                kind: Kind::Choice(TRACTS), display: plain("", 0), smoothing_s: 0.0,
+                per_note: false, host: true, since: V0_1,
+            }
+            TractLength {
+                field: tract_length_cm: f64,
+                id: "tract_length", key: "tract_length_cm", name: "Tract length",
+                help: "Length of the tube; 17 cm, an adult male's (Fant 1960).",
+                group: Group::Tract, unit: "cm", min: TRACT_LENGTH_RANGE_CM.0,
+                max: TRACT_LENGTH_RANGE_CM.1, default: DEFAULT_TRACT_LENGTH_CM,
+                kind: LINEAR, display: plain(" cm", 1), smoothing_s: GLIDE_S,
+                per_note: true, host: true, since: V0_1,
+            }
+            VowelA {
+                field: vowel_a: Vowel,
+                id: "vowel_a", key: "vowel_a", name: "Vowel A",
+                help: "First vowel of the morph; /ɑ/.",
+                group: Group::Tract, unit: "", min: 0.0, max: last(VOWELS), default: 4.0,
+                kind: Kind::Choice(VOWELS), display: plain("", 0), smoothing_s: 0.0,
+                per_note: false, host: true, since: V0_1,
+            }
+            VowelB {
+                field: vowel_b: Vowel,
+                id: "vowel_b", key: "vowel_b", name: "Vowel B",
+                help: "Second vowel of the morph; /i/.",
+                group: Group::Tract, unit: "", min: 0.0, max: last(VOWELS), default: 0.0,
+                kind: Kind::Choice(VOWELS), display: plain("", 0), smoothing_s: 0.0,
+                per_note: false, host: true, since: V0_1,
+            }
+            Shapes {
+                field: shapes: ShapeSet,
+                id: "shapes", key: "shapes", name: "Tube shapes",
+                help: "The tube's area functions: Story's MRI shapes (2008) as measured, or tuned to the voice type's Peterson & Barney (1952) formants; read when the engine is built.",
+                group: Group::Tract, unit: "", min: 0.0, max: last(SHAPES), default: 0.0,
+                kind: Kind::Choice(SHAPES), display: plain("", 0), smoothing_s: 0.0,
+                per_note: false, host: false, since: V0_2,
+            }
+            VoiceSize {
+                field: voice: VoiceType,
+                id: "voice", key: "voice", name: "Voice type",
+                help: "The speaker whose formants the vowels aim for: 0 man, 1 woman, 2 child (Peterson & Barney 1952), sizes between mixed; read when the engine is built (`fulcrum render --voice` also sets the tract length and the fold).",
+                group: Group::Tract, unit: "", min: VoiceType::SIZE_RANGE.0,
+                max: VoiceType::SIZE_RANGE.1, default: 0.0, kind: LINEAR,
+                display: plain("", 2), smoothing_s: 0.0, per_note: false, host: false,
+                since: V0_2,
+            }
+            Morph {
+                field: morph: f64,
+                id: "morph", key: "morph", name: "Vowel morph",
+                help: "From vowel A (0) to vowel B (1).",
+                group: Group::Tract, unit: "", min: 0.0, max: 1.0, default: 0.0,
+                kind: LINEAR, display: Display::percent(1), smoothing_s: GLIDE_S,
+                per_note: true, host: true, since: V0_1,
+            }
+            Breathiness {
+                field: breathiness: f64,
+                id: "breath", key: "breathiness", name: "Breathiness",
+                help: "Aspiration noise carried by the flow; 5%, about 26 dB below the voiced sound.",
+                group: Group::Expression, unit: "", min: 0.0, max: 1.0, default: 0.05,
+                kind: LINEAR, display: Display::percent(1), smoothing_s: GLIDE_S,
+                per_note: true, host: true, since: V0_1,
+            }
+            VibratoRate {
+                field: vibrato_rate_hz: f64,
+                id: "vib_rate", key: "vibrato_rate_hz", name: "Vibrato rate",
+                help: "5.5 Hz: singers' vibrato is 5–7 Hz (Sundberg 1987).",
+                group: Group::Expression, unit: "Hz", min: 0.0, max: 12.0, default: 5.5,
+                kind: LINEAR, display: plain(" Hz", 2), smoothing_s: VIBRATO_GLIDE_S,
+                per_note: false, host: true, since: V0_1,
+            }
+            VibratoDepth {
+                field: vibrato_depth_cents: f64,
+                id: "vib_depth", key: "vibrato_depth_cents", name: "Vibrato depth",
+                help: "Peak deviation; ±30 cents, within singers' ±0.3 to ±1 semitone (Sundberg 1987).",
+                group: Group::Expression, unit: "cents", min: 0.0, max: 200.0,
+                default: 30.0, kind: skewed(-1.0), display: plain(" cents", 1),
+                smoothing_s: VIBRATO_GLIDE_S, per_note: true, host: true, since: V0_1,
+            }
+            VibratoDelay {
+                field: vibrato_delay_s: f64,
+                id: "vib_delay", key: "vibrato_delay_s", name: "Vibrato delay",
+                help: "Time from note-on until the vibrato has faded in.",
+                group: Group::Expression, unit: "s", min: 0.0, max: 3.0, default: 0.3,
+                kind: LINEAR, display: plain(" s", 2), smoothing_s: 0.0, per_note: false,
+                host: true, since: V0_1,
+            }
+            Jitter {
+                field: jitter: f64,
+                id: "jitter", key: "jitter", name: "Jitter",
+                help: "Cycle-to-cycle pitch perturbation; 0.5%, healthy voices stay under 1% (Baken 1987).",
+                group: Group::Expression, unit: "", min: 0.0, max: 0.05, default: 0.005,
+                kind: LINEAR, display: Display::percent(2), smoothing_s: 0.0,
+                per_note: false, host: true, since: V0_1,
+            }
+            Shimmer {
+                field: shimmer_db: f64,
+                id: "shimmer", key: "shimmer_db", name: "Shimmer",
+                help: "Cycle-to-cycle pressure perturbation; 0.3 dB, healthy voices stay under 0.35 dB (Baken 1987).",
+                group: Group::Expression, unit: "dB", min: 0.0, max: 3.0, default: 0.3,
+                kind: LINEAR, display: plain(" dB", 2), smoothing_s: 0.0, per_note: false,
+                host: true, since: V0_1,
+            }
+            Attack {
+                field: attack_s: f64,
+                id: "attack", key: "attack_s", name: "Attack",
+                help: "Rise of a note's pressure; 40 ms, a sung onset.",
+                group: Group::Voices, unit: "s", min: 0.001, max: 5.0, default: 0.04,
+                kind: skewed(-2.0), display: Display::scaled(" ms", 1e3, 1),
+                smoothing_s: 0.0, per_note: false, host: true, since: V0_1,
+            }
+            Release {
+                field: release_s: f64,
+                id: "release", key: "release_s", name: "Release",
+                help: "Fall of a note's pressure after its release; 120 ms, a sung offset.",
+                group: Group::Voices, unit: "s", min: 0.001, max: 10.0, default: 0.12,
+                kind: skewed(-2.0), display: Display::scaled(" ms", 1e3, 1),
+                smoothing_s: 0.0, per_note: false, host: true, since: V0_1,
+            }
+            VelocitySensitivity {
+                field: velocity_sensitivity: f64,
+                id: "vel_sens", key: "velocity_sensitivity", name: "Velocity sensitivity",
+                help: "How much a soft velocity lowers the note's pressure below Ps.",
+                group: Group::Voices, unit: "", min: 0.0, max: 1.0, default: 0.6,
+                kind: LINEAR, display: Display::percent(1), smoothing_s: 0.0,
+                per_note: false, host: true, since: V0_1,
+            }
+            Voices {
+                field: voices: usize,
+                id: "voices", key: "voices", name: "Voices",
+                help: "Voices that may sound at once.",
+                group: Group::Voices, unit: "", min: 1.0, max: MAX_VOICES as f64,
+                default: 8.0, kind: Kind::Int, display: plain("", 0), smoothing_s: 0.0,
+                per_note: false, host: true, since: V0_1,
+            }
+            Mode {
+                field: mode: VoiceMode,
+                id: "mode", key: "mode", name: "Voice mode",
+                help: "Poly; mono (last-note priority); legato (one voice gliding, no new attack).",
+                group: Group::Voices, unit: "", min: 0.0, max: last(MODES), default: 0.0,
+                kind: Kind::Choice(MODES), display: plain("", 0), smoothing_s: 0.0,
+                per_note: false, host: true, since: V0_1,
+            }
+            Glide {
+                field: glide_s: f64,
+                id: "glide", key: "glide_s", name: "Glide",
+                help: "Portamento time of legato glides.",
+                group: Group::Voices, unit: "s", min: 0.0, max: 2.0, default: 0.08,
+                kind: skewed(-1.5), display: Display::scaled(" ms", 1e3, 1),
+                smoothing_s: 0.0, per_note: false, host: true, since: V0_1,
+            }
+            BendRange {
+                field: bend_range_semitones: f64,
+                id: "bend_range", key: "bend_range_semitones", name: "Pitch-bend range",
+                help: "Pitch bend each way; 2 semitones, General MIDI's default.",
+                group: Group::Voices, unit: "semitones", min: 0.0, max: 24.0, default: 2.0,
+                kind: Kind::Int, display: plain(" st", 0), smoothing_s: 0.0,
+                per_note: false, host: true, since: V0_1,
+            }
+            Drone {
+                field: drone: bool,
+                id: "drone", key: "drone", name: "Drone (K sets pitch)",
+                help: "The pitch is the fold's own √(K/M)/2π instead of the note's.",
+                group: Group::Voices, unit: "", min: 0.0, max: 1.0, default: 0.0,
+                kind: Kind::Toggle, display: plain("", 0), smoothing_s: 0.0,
+                per_note: false, host: true, since: V0_1,
+            }
+            Quality {
+                field: quality: Quality,
+                id: "quality", key: "quality", name: "Quality",
+                help: "The source's oversampling and polyBLAMP corners; 2×, the cheapest that keeps an 880 Hz /ɑ/ at 44.1 kHz 60 dB above its aliases.",
+                group: Group::Output, unit: "", min: 0.0, max: last(QUALITIES),
+                default: 2.0, kind: Kind::Choice(QUALITIES), display: plain("", 0),
+                smoothing_s: 0.0, per_note: false, host: true, since: V0_1,
+            }
+            Gain {
+                field: gain_db: f64,
+                id: "gain", key: "gain_db", name: "Output gain",
+                help: "Level of the output.",
+                group: Group::Output, unit: "dB", min: -60.0, max: 24.0, default: 0.0,
+                kind: LINEAR, display: plain(" dB", 1), smoothing_s: GLIDE_S,
+                per_note: true, host: true, since: V0_1,
+            }
+        }
+    };
+}
+
+pub(crate) use param_rows;
