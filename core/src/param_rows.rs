@@ -213,7 +213,7 @@ macro_rules! param_rows {
             Breathiness {
                 field: breathiness: f64,
                 id: "breath", key: "breathiness", name: "Breathiness",
-                help: "Aspiration noise carried by the flow; 5%, about 26 dB below the voiced sound.",
+                help: "Aspiration noise carried by the flow; 5%, about 34 dB below the voiced sound.",
                 group: Group::Expression, unit: "", min: 0.0, max: 1.0, default: 0.05,
                 kind: LINEAR, display: Display::percent(1), smoothing_s: GLIDE_S,
                 per_note: true, host: true, since: V0_1,

@@ -962,3 +962,34 @@ fn play_blocks(e: &mut Engine, seconds: f64, out: &mut Vec<f32>) {
         out.extend_from_slice(&block);
     }
 }
+
+/// The level of the aspiration noise against the voiced sound, dB: the difference between
+/// a note with `breathiness` and the same note without (the noise rides on the flow and
+/// the uncoupled tract is linear, so the difference is the noise alone).
+fn aspiration_db(breathiness: f64) -> f64 {
+    let fs_hz = 48_000.0;
+    let render_note = |breathiness: f64| {
+        let mut e = engine(Patch { breathiness, ..Patch::plain() }, fs_hz);
+        note_on(&mut e, 50);
+        let x = render(&mut e, SETTLED_S + 1.0);
+        x[(SETTLED_S * fs_hz) as usize..].to_vec()
+    };
+    let voiced = render_note(0.0);
+    let breathy = render_note(breathiness);
+    let noise: Vec<f64> = breathy.iter().zip(&voiced).map(|(b, v)| b - v).collect();
+    db(rms(&noise) / rms(&voiced))
+}
+
+#[test]
+fn full_breathiness_is_a_little_below_the_voice_and_the_default_34_db_below() {
+    // What the breathiness row's help and the aspiration gain's docs say (MIDI note 50,
+    // default patch): at 1 the noise is a little below the voiced sound, at the default
+    // 0.05 about 34 dB below it.
+    let full = aspiration_db(1.0);
+    let default = aspiration_db(Patch::default().breathiness);
+    println!(
+        "aspiration noise against the voice: {full:.1} dB at 1, {default:.1} dB at the default"
+    );
+    assert!((-12.0..-4.0).contains(&full), "breathiness 1: {full:.1} dB");
+    assert!((-38.0..-30.0).contains(&default), "default breathiness: {default:.1} dB");
+}

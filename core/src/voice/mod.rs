@@ -43,9 +43,10 @@ const ASPIRATION_BAND_HZ: (f64, f64) = (500.0, 5000.0);
 
 /// Aspiration noise per unit of breathiness, relative to the flow of the fold at its own
 /// size (before the length scaling of [`Voice::tick`]). A calibration, not a physical
-/// constant: at breathiness 1 the noise radiated through the tube is about as loud as the
-/// voiced sound (measured at MIDI note 50 with the default patch); at the default 0.05 it
-/// is about 26 dB below it.
+/// constant: at breathiness 1 the noise radiated through the tube is a little below the
+/// voiced sound, and at the default a trace of breath (the levels are measured by
+/// `full_breathiness_is_a_little_below_the_voice_and_the_default_34_db_below` in
+/// `core/tests/voice.rs`).
 const ASPIRATION_GAIN: f64 = 0.01;
 
 /// A voice that cannot be built.
