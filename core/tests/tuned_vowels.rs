@@ -168,9 +168,9 @@ fn sung(voice: VoiceType, vowel: Vowel, tract: TractKind, key: u8, fs_hz: f64) -
     out[skip..].to_vec()
 }
 
-/// The peak of the linear-prediction envelope nearest each target, Hz.
-fn nearest_peaks(x: &[f64], fs_hz: f64, want: [f64; 3]) -> [f64; 3] {
-    let peaks = lpc_formants_hz(x, fs_hz, LPC_ORDER, 5000.0, 0.5);
+/// The linear-prediction formant nearest each target, Hz.
+fn nearest_peaks(notes: &[&[f64]], fs_hz: f64, want: [f64; 3]) -> [f64; 3] {
+    let peaks = lpc_formants_hz(notes, fs_hz, LPC_ORDER, 5000.0, MAX_BANDWIDTH_HZ);
     want.map(|t| {
         peaks.iter().copied().min_by(|a, b| (a - t).abs().total_cmp(&(b - t).abs())).unwrap_or(0.0)
     })
@@ -180,29 +180,28 @@ fn nearest_peaks(x: &[f64], fs_hz: f64, want: [f64; 3]) -> [f64; 3] {
 /// two poles per kHz plus two (Markel & Gray 1976). Orders 10 and 18 measured worse.
 const LPC_ORDER: usize = 14;
 
-/// The note sung: A2 (110 Hz) for every voice, so that the harmonics sample the envelope
-/// every 110 Hz.
-const KEY: u8 = 45;
+/// Widest bandwidth of a predictor root taken for a formant, Hz: the vowels' formants
+/// are 40–200 Hz wide (Hawks & Miller 1995), and wider roots shape the spectral tilt.
+const MAX_BANDWIDTH_HZ: f64 = 500.0;
+
+/// The notes sung, each measured and the three taken together: around A2 (98, 110 and
+/// 123 Hz) for every voice, so that the harmonics sample the envelope every 100–120 Hz
+/// at three sets of places.
+const KEYS: [u8; 3] = [43, 45, 47];
 
 /// Rendered notes of every voice and vowel through the tube with its tuned shapes,
-/// measured by linear prediction (the envelope peak nearest each target): F1–F3 within
-/// 6% of the voice's targets.
+/// measured by linear prediction (the predictor root nearest each target, over three
+/// notes): F1–F3 within 6% of the voice's targets.
 ///
-/// Linear prediction pulls a formant towards a strong harmonic when few harmonics fall
-/// under it (a man's /i/ F1 of 270 Hz between the harmonics at 220 and 330 Hz is measured
-/// at 226 Hz). So the same note is sung through the formant filter, whose resonances are
-/// the targets within 1.2% by its impulse response: where the measurement misses the
+/// Linear prediction pulls a low F1 towards the harmonics below it when few harmonics
+/// fall under the formant (a man's /i/ F1 of 270 Hz lies between the harmonics at 220 and
+/// 330 Hz of A2). So the same notes are sung through the formant filter, whose resonances
+/// are the targets within 2% by its impulse response
+/// (`formant_filter_of_every_voice_is_on_its_targets`): where the measurement misses the
 /// formant filter's formant by more than 6% too, a tube's formant outside the 6% must lie
 /// within 6% of the formant filter's measured one instead (the measurement's error, not
-/// the tract's; listed by the test).
-///
-/// Not yet met, so not run by default (`cargo test --test tuned_vowels -- --ignored`
-/// runs it): with the phonation threshold's source, the linear prediction of the man's
-/// /ɝ/ takes F2 and F3 (1350 and 1690 Hz) for one peak at 1649 Hz, and the child's /ɔ/
-/// F1 lands 6.6% high; the shapes themselves are on their targets by the tube's impulse
-/// response (`tuned_tube_formants_are_on_the_targets_at_every_rate`).
+/// the tract's; the test lists them).
 #[test]
-#[ignore = "the rendered-note measurement misses two of 90 formants; see the doc comment"]
 fn rendered_notes_sing_the_targets() {
     let fs = 48_000.0;
     let mut failures = Vec::new();
@@ -211,7 +210,12 @@ fn rendered_notes_sing_the_targets() {
         for vowel in Vowel::ALL {
             let want = target(speaker, vowel);
             let measure = |tract| {
-                nearest_peaks(&sung(VoiceType::of(speaker), vowel, tract, KEY, fs), fs, want)
+                let notes: Vec<Vec<f64>> = KEYS
+                    .iter()
+                    .map(|&key| sung(VoiceType::of(speaker), vowel, tract, key, fs))
+                    .collect();
+                let notes: Vec<&[f64]> = notes.iter().map(Vec::as_slice).collect();
+                nearest_peaks(&notes, fs, want)
             };
             let (tube, filter) = (measure(TractKind::Tube), measure(TractKind::Formant));
             for k in 0..3 {

@@ -71,61 +71,105 @@ pub(crate) fn peaks(
 }
 
 /// Formants of a rendered, voiced, steady signal `x` at `fs_hz` by linear prediction,
-/// ascending, Hz, below `max_hz` (at most a quarter of the analysis rate).
+/// ascending, Hz, below `max_hz` (at most 0.45 of the analysis rate), each with a
+/// bandwidth below `max_bandwidth_hz`.
 ///
-/// The classic autocorrelation method (Markel & Gray 1976, "Linear Prediction of
-/// Speech"; Rabiner & Schafer 1978, ch. 8): the signal is low-passed at 5.5 kHz (a
-/// Blackman-windowed sinc) and taken down to about 12 kHz, pre-emphasised
-/// (`x[n] − 0.97·x[n−1]`), cut into Hamming-windowed frames of 40 ms every 10 ms, and each
-/// frame's predictor of order `order` found by the Levinson-Durbin recursion. The
-/// envelopes `1/|A(f)|²` of the frames are averaged in dB and its peaks (at least
-/// `min_prominence_db` above the lower minimum beside them) are the formants. Like every
-/// such tracker it sees the envelope only where the harmonics sample it: meant for low
-/// notes (a harmonic every 100–150 Hz).
+/// The autocorrelation method (Markel & Gray 1976, "Linear Prediction of Speech"; Rabiner
+/// & Schafer 1978, ch. 8): the signal is low-passed at 5.5 kHz (a Blackman-windowed sinc)
+/// and taken down to about 12 kHz, pre-emphasised (`x[n] − 0.97·x[n−1]`) and cut into
+/// Hamming-windowed frames of 40 ms every 10 ms. The frames' autocorrelations, each
+/// normalised to its energy, are averaged (the note is steady), the predictor
+/// `A(z) = 1 + a1·z⁻¹ + …` of order `order` is found by the Levinson-Durbin recursion, and
+/// the formants are the angles of its complex roots, `F = arg(z)·rate/2π`, with bandwidth
+/// `B = −ln|z|·rate/π` (Markel & Gray, ch. 7). Roots resolve two formants closer than
+/// their bandwidths, where the envelope `1/|A|` shows a single peak (a man's /ɝ/, F2 and
+/// F3 at 1350 and 1690 Hz). Like every such tracker it sees the envelope only where the
+/// harmonics sample it: meant for low notes (a harmonic every 100–150 Hz).
 pub fn lpc_formants_hz(
-    x: &[f64],
+    notes: &[&[f64]],
     fs_hz: f64,
     order: usize,
     max_hz: f64,
-    min_prominence_db: f64,
+    max_bandwidth_hz: f64,
 ) -> Vec<f64> {
     let factor = ((fs_hz / 12_000.0).floor() as usize).max(1);
     let rate = fs_hz / factor as f64;
-    let y = decimate_for_analysis(x, fs_hz, factor);
-    let emphasised: Vec<f64> = y.windows(2).map(|w| w[1] - 0.97 * w[0]).collect();
     let frame = (0.04 * rate) as usize;
     let hop = (0.01 * rate) as usize;
     let window: Vec<f64> = (0..frame)
         .map(|n| 0.54 - 0.46 * (2.0 * PI * n as f64 / (frame - 1) as f64).cos())
         .collect();
-    let df = 2.0;
-    let top = max_hz.min(0.45 * rate);
-    let bins = (top / df) as usize;
-    let mut mean_db = vec![0.0; bins + 1];
-    let mut frames = 0;
-    let mut start = 0;
-    while start + frame <= emphasised.len() {
-        let w: Vec<f64> =
-            emphasised[start..start + frame].iter().zip(&window).map(|(a, b)| a * b).collect();
-        if let Some(a) = levinson(&autocorrelation(&w, order)) {
-            for (i, m) in mean_db.iter_mut().enumerate() {
-                let omega = 2.0 * PI * i as f64 * df / rate;
-                let (mut re, mut im) = (0.0, 0.0);
-                for (k, ak) in a.iter().enumerate() {
-                    re += ak * (omega * k as f64).cos();
-                    im -= ak * (omega * k as f64).sin();
+    let mut mean_r = vec![0.0; order + 1];
+    for x in notes {
+        let y = decimate_for_analysis(x, fs_hz, factor);
+        let emphasised: Vec<f64> = y.windows(2).map(|w| w[1] - 0.97 * w[0]).collect();
+        let mut start = 0;
+        while start + frame <= emphasised.len() {
+            let w: Vec<f64> =
+                emphasised[start..start + frame].iter().zip(&window).map(|(a, b)| a * b).collect();
+            let r = autocorrelation(&w, order);
+            if r[0] > 0.0 && r[0].is_finite() {
+                for (m, v) in mean_r.iter_mut().zip(&r) {
+                    *m += v / r[0];
                 }
-                *m -= 10.0 * (re * re + im * im).max(1e-300).log10();
             }
-            frames += 1;
+            start += hop;
         }
-        start += hop;
     }
-    if frames == 0 {
-        return Vec::new();
+    let Some(a) = levinson(&mean_r) else { return Vec::new() };
+    let top = max_hz.min(0.45 * rate);
+    let mut formants: Vec<f64> = polynomial_roots(&a)
+        .into_iter()
+        .filter(|&(_, im)| im > 0.0)
+        .filter_map(|(re, im)| {
+            let f = im.atan2(re) * rate / (2.0 * PI);
+            let b = -re.hypot(im).ln() * rate / PI;
+            (f > 50.0 && f < top && b < max_bandwidth_hz).then_some(f)
+        })
+        .collect();
+    formants.sort_by(f64::total_cmp);
+    formants
+}
+
+/// The roots of `a[0]·zⁿ + a[1]·zⁿ⁻¹ + … + a[n]` (`a[0]` ≠ 0) as (re, im), by the
+/// Durand-Kerner (Weierstrass) iteration, which finds all roots at once.
+fn polynomial_roots(a: &[f64]) -> Vec<(f64, f64)> {
+    let n = a.len() - 1;
+    let mul = |(ar, ai): (f64, f64), (br, bi): (f64, f64)| (ar * br - ai * bi, ar * bi + ai * br);
+    let div = |(ar, ai): (f64, f64), (br, bi): (f64, f64)| {
+        let d = br * br + bi * bi;
+        ((ar * br + ai * bi) / d, (ai * br - ar * bi) / d)
+    };
+    let eval = |z: (f64, f64)| {
+        a.iter().fold((0.0, 0.0), |acc, &c| {
+            let (r, i) = mul(acc, z);
+            (r + c / a[0], i)
+        })
+    };
+    // Starting points on a spiral inside the unit circle, where a predictor's roots lie.
+    let mut z: Vec<(f64, f64)> = (0..n)
+        .map(|k| {
+            let angle = 2.0 * PI * (k as f64 + 0.25) / n as f64;
+            let radius = 0.9;
+            (radius * angle.cos(), radius * angle.sin())
+        })
+        .collect();
+    for _ in 0..500 {
+        let mut moved = 0.0f64;
+        for i in 0..n {
+            let mut denom = (1.0, 0.0);
+            for j in (0..n).filter(|&j| j != i) {
+                denom = mul(denom, (z[i].0 - z[j].0, z[i].1 - z[j].1));
+            }
+            let step = div(eval(z[i]), denom);
+            z[i] = (z[i].0 - step.0, z[i].1 - step.1);
+            moved = moved.max(step.0.hypot(step.1));
+        }
+        if moved < 1e-13 {
+            break;
+        }
     }
-    let mean_db: Vec<f64> = mean_db.iter().map(|d| d / frames as f64).collect();
-    peaks(&mean_db, 2..bins, min_prominence_db).into_iter().map(|(_, x)| x * df).collect()
+    z
 }
 
 /// `x` low-passed at 5.5 kHz and kept one sample in `factor`.
@@ -203,6 +247,23 @@ impl<'a, I: Iterator<Item = &'a f64>> TakeWhileMin for I {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn finds_the_roots_of_a_polynomial() {
+        // (z − 0.5)(z² − 2·0.9·cos(1)·z + 0.81): a real root and a complex pair.
+        let c = 2.0 * 0.9 * 1.0f64.cos();
+        let a = [1.0, -c - 0.5, 0.81 + 0.5 * c, -0.405];
+        let mut roots = polynomial_roots(&a);
+        roots.sort_by(|x, y| x.1.total_cmp(&y.1));
+        let want = [
+            (0.9 * 1.0f64.cos(), -0.9 * 1.0f64.sin()),
+            (0.5, 0.0),
+            (0.9 * 1.0f64.cos(), 0.9 * 1.0f64.sin()),
+        ];
+        for (got, want) in roots.iter().zip(want) {
+            assert!((got.0 - want.0).abs() < 1e-9 && (got.1 - want.1).abs() < 1e-9, "{roots:?}");
+        }
+    }
 
     #[test]
     fn finds_a_two_pole_resonance() {
