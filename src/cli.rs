@@ -9,7 +9,7 @@ use fulcrum_core::glottis::DEFAULT_X1_START_M;
 use fulcrum_core::offline::preset;
 use fulcrum_core::params::{self, Param};
 use fulcrum_core::tract::{ShapeSet, TractKind};
-use fulcrum_core::voice::Patch;
+use fulcrum_core::voice::{Coupling, Patch};
 use fulcrum_core::voice_type::VoiceType;
 use fulcrum_core::vowel::{self, Vowel};
 use fulcrum_core::{GlottisParams, Model};
@@ -131,6 +131,12 @@ pub struct RenderArgs {
     /// preset's].
     #[arg(long, value_name = "tuned|mri", value_parser = parse_shapes)]
     pub shapes: Option<ShapeSet>,
+    /// Source–tract coupling with the tube: `on`, the glottal flow driven by Ps minus the
+    /// pressure above the glottis, or `off`, the paper's uncoupled glottis (no effect
+    /// with the formant filter, no tract or the bare model) [default: off, or the
+    /// preset's].
+    #[arg(long, value_name = "on|off", value_parser = parse_coupling)]
+    pub coupling: Option<Coupling>,
     /// Play one MIDI note (0–127), held for --duration, then released.
     #[arg(long, value_name = "MIDI", value_parser = clap::value_parser!(u8).range(0..=127))]
     pub note: Option<u8>,
@@ -190,6 +196,9 @@ impl RenderArgs {
         }
         if let Some(shapes) = self.shapes {
             p.shapes = shapes;
+        }
+        if let Some(coupling) = self.coupling {
+            p.coupling = coupling;
         }
         if let Some(vowel) = self.vowel {
             p.vowel_a = vowel;
@@ -274,6 +283,10 @@ fn parse_voice(s: &str) -> Result<VoiceType, String> {
 
 fn parse_shapes(s: &str) -> Result<ShapeSet, String> {
     ShapeSet::from_name(s).ok_or_else(|| format!("unknown shapes `{s}` (expected tuned or mri)"))
+}
+
+fn parse_coupling(s: &str) -> Result<Coupling, String> {
+    Coupling::from_name(s).ok_or_else(|| format!("unknown coupling `{s}` (expected on or off)"))
 }
 
 fn parse_model(s: &str) -> Result<Model, String> {

@@ -12,7 +12,9 @@ use fulcrum_core::glottis::{Contact, Model, ParamId};
 use fulcrum_core::offline::analysis::pitch_hz;
 use fulcrum_core::offline::formant_measure::{impulse_response, resonances_hz};
 use fulcrum_core::tract::{Tract, TractKind, TractParams};
-use fulcrum_core::voice::{Drive, MAX_VOICES, OUTPUT_LIMIT, Patch, Quality, VoiceMode, midi_to_hz};
+use fulcrum_core::voice::{
+    Coupling, Drive, MAX_VOICES, OUTPUT_LIMIT, Patch, Quality, VoiceMode, midi_to_hz,
+};
 use fulcrum_core::vowel::Vowel;
 use proptest::prelude::*;
 
@@ -88,6 +90,7 @@ fn wild_patch(values: &[f64], picks: &[usize]) -> Patch {
     p.voices = picks.get(8).copied().unwrap_or(8) % (MAX_VOICES + 3);
     p.mode = [VoiceMode::Poly, VoiceMode::Mono, VoiceMode::Legato][pick(9, 3)];
     p.drone = pick(10, 2) == 1;
+    p.coupling = Coupling::ALL[pick(11, 2)];
     p
 }
 
@@ -151,8 +154,8 @@ proptest! {
     fn wild_automation_stays_bounded_and_the_engine_recovers(
         a in prop::collection::vec(wild_value(), NUMERIC_FIELDS),
         b in prop::collection::vec(wild_value(), NUMERIC_FIELDS),
-        picks_a in prop::collection::vec(any::<usize>(), 11),
-        picks_b in prop::collection::vec(any::<usize>(), 11),
+        picks_a in prop::collection::vec(any::<usize>(), 12),
+        picks_b in prop::collection::vec(any::<usize>(), 12),
         events in prop::collection::vec(any_event(), 1..40),
     ) {
         let fs = 48_000.0;

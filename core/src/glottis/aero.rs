@@ -101,6 +101,16 @@ pub(crate) fn force_n(p: &GlottisParams, a1_m2: f64, a2_m2: f64) -> f64 {
     if a1_m2 > a2_m2 { p.sm_m2 * p.ps_pa / p.kt * (1.0 - a2_m2 / a1_m2) } else { 0.0 }
 }
 
+/// Eq. (10) with k_e = 0 term by term: F_M = S_M·[Pr + (Ps − Pr)/kt·(1 − A2/A1)] if
+/// A1 > A2, else S_M·Pr (the flow separates at the entry of a divergent glottis), N. Eq.
+/// (12) at Pr = 0.
+#[cfg(test)]
+pub(crate) fn coupled_force_n(p: &GlottisParams, pr_pa: f64, a1_m2: f64, a2_m2: f64) -> f64 {
+    let kinetic =
+        if a1_m2 > a2_m2 { (p.ps_pa - pr_pa) / p.kt * (1.0 - a2_m2 / a1_m2) } else { 0.0 };
+    p.sm_m2 * (pr_pa + kinetic)
+}
+
 #[inline(always)]
 fn opening_area(two_l_m: f64, rest_m: f64, contact_m2: f64, x_m: f64) -> f64 {
     if x_m > -rest_m { two_l_m * (rest_m + x_m) } else { contact_m2 }

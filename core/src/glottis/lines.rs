@@ -12,7 +12,11 @@
 //! Ẍ1 = c·(A1 − A2)/A1 − (β·Ẋ1 + (K/M)·X1)   (c·… only while A1 > A2, eq. 12)
 //! ```
 //!
-//! with `c = S_M·Ps/(kt·M)` and `β = B/M − γ`. On the critical path from one stage's
+//! with `c = S_M·Ps/(kt·M)` and `β = B/M − γ`. Coupled to a tract, eq. (10) with the
+//! supraglottal pressure Pr (and k_e = 0) replaces eq. (12): `c = S_M·(Ps − Pr)/(kt·M)`
+//! and a term `S_M·Pr/M` added in every branch (the divergent glottis separates at its
+//! entry, and the pressure behind the separation is Pr). With Pr = 0, the paper's form,
+//! that term is exactly 0. On the critical path from one stage's
 //! acceleration to the next there is one multiply-add per line, the division, and the last
 //! subtraction; the model's exit law is in the coefficients, not in a branch. These are
 //! the paper's expressions regrouped, equal to them to rounding (a test compares them with
@@ -39,8 +43,12 @@ pub(crate) struct Lines {
     a2_contact_m2: f64,
     /// S_M/(kt·M), m²/kg: times Ps, the force of a fully convergent glottis per mass.
     force_per_pa_kg_m2: f64,
-    /// c = S_M·Ps/(kt·M), m/s² (eq. 12 over M).
+    /// c = S_M·(Ps − Pr)/(kt·M), m/s² (eq. 12 over M; eq. 10 when coupled).
     force_per_kg_m_per_s2: f64,
+    /// S_M/M, m²/kg.
+    area_per_kg_m2: f64,
+    /// S_M·Pr/M, m/s²: the supraglottal pressure's push in eq. (10), 0 uncoupled.
+    supra_per_kg_m_per_s2: f64,
     /// B/M, 1/s.
     b_per_s: f64,
     /// K/M, 1/s².
@@ -65,15 +73,18 @@ impl Lines {
             a2_contact_m2: aero.a2_contact_m2,
             force_per_pa_kg_m2,
             force_per_kg_m_per_s2: force_per_pa_kg_m2 * p.ps_pa,
+            area_per_kg_m2: p.sm_m2 / p.m_kg,
+            supra_per_kg_m_per_s2: 0.0,
             b_per_s: p.b_n_s_per_m / p.m_kg,
             k_per_s2: p.k_n_per_m / p.m_kg,
         }
     }
 
-    /// Follows a new Ps: one multiplication.
+    /// Follows a new Ps and supraglottal pressure Pr (0 for the paper's uncoupled form).
     #[inline]
-    pub(crate) fn set_pressure(&mut self, ps_pa: f64) {
-        self.force_per_kg_m_per_s2 = self.force_per_pa_kg_m2 * ps_pa;
+    pub(crate) fn set_pressure(&mut self, ps_pa: f64, pr_pa: f64) {
+        self.force_per_kg_m_per_s2 = self.force_per_pa_kg_m2 * (ps_pa - pr_pa);
+        self.supra_per_kg_m_per_s2 = self.area_per_kg_m2 * pr_pa;
     }
 
     /// B/M, 1/s.
@@ -97,7 +108,7 @@ impl Lines {
         let a1 = if l1 > 0.0 { l1 } else { self.a1_contact_m2 };
         let a2 = if l2 > 0.0 { l2 } else { self.a2_contact_m2 };
         let drive = if a1 > a2 { self.force_per_kg_m_per_s2 * (a1 - a2) / a1 } else { 0.0 };
-        drive - (beta_per_s * v_m_per_s + self.k_per_s2 * x1_m)
+        (drive + self.supra_per_kg_m_per_s2) - (beta_per_s * v_m_per_s + self.k_per_s2 * x1_m)
     }
 }
 
@@ -128,7 +139,7 @@ mod tests {
                 p.r = 1.3;
                 let aero = Aero::new(&p, contact);
                 let mut lines = Lines::new(&p, model, &aero);
-                lines.set_pressure(p.ps_pa);
+                lines.set_pressure(p.ps_pa, 0.0);
                 let beta = lines.damping_per_s(0.0);
                 let mut worst: f64 = 0.0;
                 for i in -40..=40 {
@@ -150,5 +161,30 @@ mod tests {
             }
         }
         assert!(branches.len() >= 6, "the grid reaches only {branches:?}");
+    }
+
+    #[test]
+    fn a_supraglottal_pressure_gives_eq10() {
+        let p = GlottisParams::table2_wave();
+        for model in Model::ALL {
+            let aero = Aero::new(&p, Contact::Sealed);
+            let mut lines = Lines::new(&p, model, &aero);
+            for pr in [-400.0, 0.0, 250.0, 900.0] {
+                lines.set_pressure(p.ps_pa, pr);
+                for i in -40..=40 {
+                    let (x, v) = (f64::from(i) * 5e-5, 0.1);
+                    let x2 = match model {
+                        Model::Seesaw => -p.r * (x - p.x0_m),
+                        Model::SurfaceWave => x - p.tau_s * v,
+                    };
+                    let (a1, a2) = (aero.entry_area_m2(x), aero.exit_area_m2(x2));
+                    let force = aero::coupled_force_n(&p, pr, a1, a2);
+                    let want = (force - p.b_n_s_per_m * v - p.k_n_per_m * x) / p.m_kg;
+                    let got = lines.acceleration(x, v, lines.damping_per_s(0.0));
+                    let scale = p.k_n_per_m / p.m_kg * 2e-3 + want.abs();
+                    assert!((got - want).abs() < 1e-13 * scale, "{model} Pr {pr}: {got} vs {want}");
+                }
+            }
+        }
     }
 }

@@ -143,6 +143,9 @@ pub struct Glottis {
     x1_start_m: f64,
     x1_m: f64,
     v_m_per_s: f64,
+    /// Supraglottal pressure Pr in eq. (10)'s force, Pa: 0 (the paper's uncoupled form)
+    /// unless a tract sets it.
+    supra_pa: f64,
 }
 
 impl Glottis {
@@ -168,6 +171,7 @@ impl Glottis {
             x1_start_m,
             x1_m: x1_start_m,
             v_m_per_s: 0.0,
+            supra_pa: 0.0,
         })
     }
 
@@ -179,7 +183,7 @@ impl Glottis {
     /// Switches the exit law; the mass keeps its position and velocity.
     pub fn set_model(&mut self, model: Model) {
         self.model = model;
-        self.lines = Lines::new(&self.params, model, &self.aero);
+        self.set_lines();
     }
 
     /// The contact law in use ([`Contact::Paper`] unless set).
@@ -196,7 +200,32 @@ impl Glottis {
     /// Recomputes the per-parameter-set constants after a change of parameters or contact.
     fn set_aero(&mut self) {
         self.aero = Aero::new(&self.params, self.contact);
+        self.set_lines();
+    }
+
+    /// Rebuilds the lines of the integrator, keeping the supraglottal pressure.
+    fn set_lines(&mut self) {
         self.lines = Lines::new(&self.params, self.model, &self.aero);
+        self.lines.set_pressure(self.params.ps_pa, self.supra_pa);
+    }
+
+    /// Sets the supraglottal pressure Pr that eq. (10) puts into the driving force, Pa:
+    /// `F_M = S_M·[Pr + (Ps − Pr)/kt·(1 − A2/A1)]` while A1 > A2 and `S_M·Pr` otherwise
+    /// (k_e = 0). 0, the default, is the paper's uncoupled eq. (12). A tract that hears
+    /// the glottis sets it on every sample (see `tract::Tube::set_coupled`); the flow of
+    /// eq. (13) is left to the tract, which solves it with the same pressure.
+    #[inline]
+    pub fn set_supraglottal_pressure(&mut self, pr_pa: f64) {
+        let pr = if pr_pa.is_finite() { pr_pa } else { 0.0 };
+        if pr != self.supra_pa {
+            self.supra_pa = pr;
+            self.lines.set_pressure(self.params.ps_pa, pr);
+        }
+    }
+
+    /// The supraglottal pressure of eq. (10)'s force, Pa.
+    pub const fn supraglottal_pressure_pa(&self) -> f64 {
+        self.supra_pa
     }
 
     /// Adds a velocity-proportional force `M·γ·Ẋ1` to eq. (1): negative damping that
@@ -225,7 +254,7 @@ impl Glottis {
         self.params.set(id, value)?;
         if id == ParamId::Ps {
             self.aero.set_pressure(&self.params);
-            self.lines.set_pressure(value);
+            self.lines.set_pressure(value, self.supra_pa);
         } else {
             self.set_aero();
         }
@@ -242,7 +271,7 @@ impl Glottis {
             if params.ps_pa != self.params.ps_pa {
                 self.params.ps_pa = params.ps_pa;
                 self.aero.set_pressure(&self.params);
-                self.lines.set_pressure(params.ps_pa);
+                self.lines.set_pressure(params.ps_pa, self.supra_pa);
             }
             return;
         }

@@ -310,7 +310,7 @@ mod tests {
     use super::*;
     use crate::glottis::{Contact, GlottisParams, Model};
     use crate::tract::TractKind;
-    use crate::voice::{Drive, VoiceMode};
+    use crate::voice::{Coupling, Drive, VoiceMode};
     use crate::vowel::Vowel;
 
     /// A patch with every field away from its default.
@@ -326,6 +326,7 @@ mod tests {
             drive: Drive::Paper,
             quality: Quality { oversampling: 8, blamp: true },
             contact: Contact::Paper,
+            coupling: Coupling::On,
             tract: TractKind::Formant,
             tract_length_cm: 14.2,
             vowel_a: Vowel::Er,

@@ -9,7 +9,7 @@
 use super::{Choice, Display, Group, Kind, ParamInfo, Scale};
 use crate::glottis::{Contact, Model};
 use crate::tract::{DEFAULT_TRACT_LENGTH_CM, ShapeSet, TRACT_LENGTH_RANGE_CM, TractKind};
-use crate::voice::{Drive, MAX_VOICES, Quality, VoiceMode};
+use crate::voice::{Coupling, Drive, MAX_VOICES, Quality, VoiceMode};
 use crate::voice_type::VoiceType;
 use crate::vowel::Vowel;
 
@@ -27,6 +27,9 @@ const DRIVE_OF: [Drive; 2] = [Drive::Regulated, Drive::Paper];
 const CONTACTS: &[Choice] =
     &[Choice { id: "sealed", name: "Sealed" }, Choice { id: "paper", name: "Paper (leak)" }];
 const CONTACT_OF: [Contact; 2] = [Contact::Sealed, Contact::Paper];
+
+/// In the order of [`Coupling::ALL`].
+const COUPLINGS: &[Choice] = &[Choice { id: "off", name: "Off" }, Choice { id: "on", name: "On" }];
 
 const TRACTS: &[Choice] = &[
     Choice { id: "tube", name: "Tube" },
@@ -253,6 +256,13 @@ table! {
         display: plain("", 0), smoothing_s: 0.0, per_note: false, host: true, since: V0_1,
         help: "Closure: the folds seal, or eq. (5) as printed (a leak at contact).",
         get: |p| index(&CONTACT_OF, &p.contact), set: |p, v| p.contact = pick(&CONTACT_OF, v),
+    }
+    Coupling {
+        id: "coupling", key: "coupling", name: "Coupling", group: Group::Glottis, unit: "",
+        min: 0.0, max: last(COUPLINGS), default: 0.0, kind: Kind::Choice(COUPLINGS),
+        display: plain("", 0), smoothing_s: 0.0, per_note: false, host: true, since: V0_2,
+        help: "Source–tract coupling: off, the paper's glottis opening into free air; on, its flow driven by Ps minus the tube's pressure above it (Titze 2008), which skews the pulse and sharpens its closure. No effect with the formant filter or no tract.",
+        get: |p| index(&Coupling::ALL, &p.coupling), set: |p, v| p.coupling = pick(&Coupling::ALL, v),
     }
     Tract {
         id: "tract", key: "tract", name: "Tract", group: Group::Tract, unit: "",

@@ -49,6 +49,7 @@
 //! areas themselves glide towards their targets with a one-pole smoother of time
 //! constant [`SMOOTHING_TIME_S`], so a jump of vowel is a short, click-free sweep.
 
+mod coupling;
 mod formant;
 mod radiation;
 mod tube;
@@ -500,6 +501,34 @@ impl Tract {
             Inner::Tube(t) => t.tick(u_m3_per_s),
             Inner::Formant(f) => f.tick(u_m3_per_s),
             Inner::None(b) => b.tick(u_m3_per_s),
+        }
+    }
+
+    /// Couples the tube's glottal end to the glottis ([`Tube::set_coupled`]). The
+    /// formant filter and the bypass have no waves at a glottal end, and nothing to couple:
+    /// for them this does nothing, and the glottis keeps the paper's uncoupled form.
+    pub fn set_coupled(&mut self, coupled: bool) {
+        if let Inner::Tube(t) = &mut self.inner {
+            t.set_coupled(coupled);
+        }
+    }
+
+    /// The subglottal pressure of the coupled flow, Pa ([`Tube::set_subglottal_pressure`];
+    /// nothing for the other tracts).
+    #[inline]
+    pub fn set_subglottal_pressure(&mut self, ps_pa: f64) {
+        if let Inner::Tube(t) = &mut self.inner {
+            t.set_subglottal_pressure(ps_pa);
+        }
+    }
+
+    /// The pressure above the glottis that a coupled glottis feels, Pa
+    /// ([`Tube::supraglottal_pressure_pa`]; 0 for an uncoupled tube and the other tracts).
+    #[inline]
+    pub fn supraglottal_pressure_pa(&self) -> f64 {
+        match &self.inner {
+            Inner::Tube(t) => t.supraglottal_pressure_pa(),
+            Inner::Formant(_) | Inner::None(_) => 0.0,
         }
     }
 

@@ -2,6 +2,7 @@
 //! equal length, in power-normalised waves. See the module docs of [`crate::tract`] for
 //! how it stays independent of the sample rate.
 
+use super::coupling::GlottalEnd;
 use super::radiation::{Differentiator, LipModel, LipReflection, Radiation};
 use super::{SMOOTHING_TIME_S, TractError, check_rate, smoothing_coefficient};
 use crate::dsp::Decimator;
@@ -179,6 +180,8 @@ pub struct Tube {
     radiate: Differentiator,
     u_prev: f64,
     decimator: Option<Decimator>,
+    /// The glottal end when the glottis hears the tract (see [`Tube::set_coupled`]).
+    glottal_end: GlottalEnd,
 }
 
 impl Tube {
@@ -227,6 +230,7 @@ impl Tube {
             radiate: Differentiator::new(params.radiation, rate_hz),
             u_prev: 0.0,
             decimator: (factor > 1).then(|| Decimator::new(factor)),
+            glottal_end: GlottalEnd::default(),
         };
         tube.shape_a.extend_from_slice(&shape.areas_m2);
         tube.shape_b.extend_from_slice(&shape.areas_m2);
@@ -274,6 +278,7 @@ impl Tube {
             AreaFunction { source: "", section_length_m: 0.01, areas_m2: self.shape_a.clone() };
         let (b, x) = (self.shape_b.clone(), self.morph);
         let mut tube = Self::new(fs_hz, self.params, &shape)?;
+        tube.set_coupled(self.glottal_end.coupled);
         tube.shape_b.clear();
         tube.shape_b.extend_from_slice(&b);
         tube.morph = x;
@@ -353,6 +358,7 @@ impl Tube {
         if let Some(d) = &mut self.decimator {
             d.clear();
         }
+        self.glottal_end.reset();
         self.snap();
     }
 
@@ -447,7 +453,11 @@ impl Tube {
         let phi = self.frac;
         let arriving_glottis = (1.0 - phi) * bwd[0] + phi * self.glottis_in_prev;
         self.glottis_in_prev = bwd[0];
-        let leaving = rg * arriving_glottis + self.inject * u;
+        let leaving = if self.glottal_end.coupled {
+            self.glottal_end.leaving(arriving_glottis, u)
+        } else {
+            rg * arriving_glottis + self.inject * u
+        };
         fwd_next[0] = g * ((1.0 - phi) * leaving + phi * self.glottis_out_prev);
         self.glottis_out_prev = leaving;
         // Junction j (between sections j − 1 and j) scatters the wave arriving from the
@@ -483,6 +493,7 @@ impl Tube {
         let n = (exact.floor() as usize).clamp(2, cap);
         self.n = n;
         self.frac = (exact - n as f64).clamp(0.0, 1.0);
+        self.loss_gain = self.loss_gain_now();
         self.lay_sections();
         self.mix_target();
         self.gliding = true;
@@ -569,6 +580,7 @@ impl Tube {
         // A flow source in parallel with the glottal impedance: p⁺ = r·p⁻ + Z0·(1 + r)/2·U,
         // in waves normalised by √Z0.
         let z_first = rho_c / self.area[0];
+        self.glottal_end.set_impedance(z_first);
         self.inject = z_first.sqrt() * (1.0 + self.params.glottal_reflection) / 2.0;
         self.inv_sqrt_z_last = 1.0 / (rho_c / self.area[n - 1]).sqrt();
         self.lips.set(
@@ -577,6 +589,71 @@ impl Tube {
             self.rate_hz,
             self.params.speed_of_sound_m_per_s,
         );
+    }
+}
+
+/// Smallest glottal reflection whose loss the coupled tube moves to its walls (see
+/// [`Tube::set_coupled`]): below it the bandwidth `−ln(r)·c/(2πL)` grows without bound.
+const MIN_COUPLED_REFLECTION: f64 = 0.05;
+
+impl Tube {
+    /// Couples the glottal end to the glottis (see `tract::coupling`): instead of a flow
+    /// source behind the constant glottal reflection, each step takes the flow eq. (13)
+    /// would give into free air (`U0`, with the pressure of
+    /// [`set_subglottal_pressure`](Self::set_subglottal_pressure)) and lets through the
+    /// flow the transglottal pressure drives, Titze's (2008) wave-reflection form; a
+    /// closed glottis reflects fully.
+    ///
+    /// The loss that the constant reflection stood for, `−ln(r)·c/(2πL)` of bandwidth on
+    /// every resonance (53 Hz at r = 0.85 and 17 cm), becomes a propagation loss of the
+    /// walls: with the glottis closed the formants then keep the bandwidths of the
+    /// uncoupled tube (and a released note's ring dies away as fast), and while it is open
+    /// the glottis adds its own, varying loss on top, as in a real voice.
+    pub fn set_coupled(&mut self, coupled: bool) {
+        if coupled != self.glottal_end.coupled {
+            self.glottal_end.coupled = coupled;
+            self.loss_gain = self.loss_gain_now();
+            self.update_coefficients();
+        }
+    }
+
+    /// Whether the glottal end is coupled ([`set_coupled`](Self::set_coupled)).
+    pub const fn coupled(&self) -> bool {
+        self.glottal_end.coupled
+    }
+
+    /// The subglottal pressure Ps of the coupled flow for the steps to come, Pa (no
+    /// effect uncoupled).
+    #[inline]
+    pub fn set_subglottal_pressure(&mut self, ps_pa: f64) {
+        self.glottal_end.set_subglottal_pressure(ps_pa);
+    }
+
+    /// The pressure just above the glottis after the latest step, `2·p⁻ + Z1·U`, Pa:
+    /// what the coupled glottis feels (0 uncoupled, where the glottis is the paper's,
+    /// opening into free air).
+    pub const fn supraglottal_pressure_pa(&self) -> f64 {
+        if self.glottal_end.coupled { self.glottal_end.supra_pa } else { 0.0 }
+    }
+
+    /// The flow through the glottis of the latest step, m³/s (coupled; 0 uncoupled,
+    /// whose flow is the source's).
+    pub const fn coupled_flow_m3_per_s(&self) -> f64 {
+        if self.glottal_end.coupled { self.glottal_end.flow_m3_per_s } else { 0.0 }
+    }
+
+    /// The per-step loss gain: the walls' bandwidth, and when coupled the glottal
+    /// reflection's (see [`set_coupled`](Self::set_coupled)).
+    fn loss_gain_now(&self) -> f64 {
+        let p = &self.params;
+        let glottal_hz = if self.glottal_end.coupled {
+            let r = p.glottal_reflection.max(MIN_COUPLED_REFLECTION);
+            -r.ln() * p.speed_of_sound_m_per_s
+                / (2.0 * core::f64::consts::PI * p.tract_length_cm / 100.0)
+        } else {
+            0.0
+        };
+        (-core::f64::consts::PI * (p.loss_bandwidth_hz + glottal_hz) / self.rate_hz).exp()
     }
 }
 

@@ -9,7 +9,7 @@ pub mod source;
 pub use envelope::{Envelope, Stage};
 pub use patch::{MAX_VOICES, Patch, VoiceMode};
 pub use source::{
-    Drive, MAX_OVERSAMPLING, Quality, SourceControl, SourceSettings, Steps, VoiceSource,
+    Coupling, Drive, MAX_OVERSAMPLING, Quality, SourceControl, SourceSettings, Steps, VoiceSource,
     phonation_threshold_pa,
 };
 
@@ -155,6 +155,7 @@ impl Tracts {
         let params = patch.tract_params();
         let mut tube = Tract::new(TractKind::Tube, fs_hz, vowel, &params)?;
         tube.set_tract_length_cm(length_cm)?;
+        tube.set_coupled(patch.coupling == Coupling::On);
         Ok(Self {
             tubes: [tube.clone(), tube],
             formant: Tract::new(TractKind::Formant, fs_hz, vowel, &params)?,
@@ -537,6 +538,11 @@ impl Voice {
         self.latency
     }
 
+    /// The tract sounding.
+    pub fn tract(&self) -> &Tract {
+        self.tracts.peek(self.tract)
+    }
+
     /// The glottis's state after the latest sample (see [`VoiceSource::observe`]).
     pub const fn glottal_state(&self) -> crate::GlottalSample {
         self.source.observe()
@@ -605,6 +611,8 @@ impl Voice {
             self.follow_quality();
         }
         self.source.set_contact(patch.contact);
+        let coupled = patch.coupling == Coupling::On;
+        self.tracts.tubes.iter_mut().for_each(|t| t.set_coupled(coupled));
         if patch.tract != self.tract.kind() {
             self.switch_tract(slot_of(patch.tract, self.tube_index));
         }
@@ -777,11 +785,17 @@ impl Voice {
         glottis.l_m = self.level_cache.l_m;
         // The engine checked the controls where they entered; the length stays in range.
         self.source.set_checked_params(glottis);
+        // Coupled, the force feels the pressure above the glottis of the tube's latest step
+        // (0 from an uncoupled tube and the other tracts).
+        let tract = self.tracts.peek(self.tract);
+        self.source.set_coupled(tract.tube().is_some_and(crate::tract::Tube::coupled));
+        self.source.set_supraglottal_pressure(tract.supraglottal_pressure_pa());
         let steps = self.source.begin(&SourceControl { f0_hz, ps_pa, swing_m });
         Begun::Source(SourceSample {
             steps,
             breathiness: controls.breathiness,
             length_ratio: glottis.l_m / controls.glottis.l_m,
+            ps_pa,
         })
     }
 
@@ -818,6 +832,10 @@ impl Voice {
         let host = !own.0 || (fading && !own.1);
         let flow =
             Flow { steps, gain, host_m3_per_s: if host { self.source.finish(steps) } else { 0.0 } };
+        self.tracts.get(self.tract).set_subglottal_pressure(sample.ps_pa);
+        if fading {
+            self.tracts.get(self.previous_tract).set_subglottal_pressure(sample.ps_pa);
+        }
         let out = self.radiate(&flow, own);
         if out.is_finite() {
             out
@@ -915,6 +933,8 @@ pub struct SourceSample {
     /// The length of glottis that carries the flow over the patch's (the level across the
     /// range).
     length_ratio: f64,
+    /// The sample's subglottal pressure, Pa: what a coupled tube's flow is driven by.
+    ps_pa: f64,
 }
 
 /// Whether `tract` takes the source's flow at the source's own rate, `os` times the host

@@ -5,7 +5,7 @@ use crate::tract::{ShapeSet, TractKind, TractParams};
 use crate::voice_type::VoiceType;
 use crate::vowel::Vowel;
 
-use super::source::{Drive, Quality, SourceSettings};
+use super::source::{Coupling, Drive, Quality, SourceSettings};
 
 /// How notes map to voices.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
@@ -32,6 +32,8 @@ pub struct Patch {
     pub quality: Quality,
     /// Contact law (the instrument seals; the paper leaks).
     pub contact: Contact,
+    /// Source–tract coupling (off: the paper's uncoupled glottis).
+    pub coupling: Coupling,
     /// Tract kind; changes crossfade.
     pub tract: TractKind,
     /// Tube length, cm.
@@ -101,6 +103,7 @@ impl Patch {
             drive: Drive::Regulated,
             quality: Quality { oversampling: 1, blamp: false },
             contact: Contact::Sealed,
+            coupling: Coupling::Off,
             tract: TractKind::Tube,
             tract_length_cm: 0.0,
             vowel_a: Vowel::Aa,

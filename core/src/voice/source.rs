@@ -72,6 +72,17 @@ const REGULATOR_GAIN: f64 = 0.5;
 /// Strongest braking of the regulator, in units of 1/T: the swing falls by e^−2 per cycle.
 const MAX_BRAKING: f64 = 4.0;
 
+/// Largest make-up for the coupling's damping, in units of the fold's √(K/M) (rad/s).
+///
+/// Coupled, the supraglottal pressure in eq. (10)'s force damps the seesaw: the flow
+/// follows the exit, which moves against the entry (eq. 4), and the pressure that the
+/// tract's inertance builds as the flow rises pushes the entry back while it moves (at
+/// the defaults several times the tissue's own B). The regulated drive makes it up as it
+/// makes up B: each cycle it measures the work the supraglottal pressure did on the fold
+/// and adds the negative damping that returns it over the next cycle
+/// ([`VoiceSource::set_coupled`]).
+const MAX_COUPLING_MAKE_UP: f64 = 2.0;
+
 /// Fraction of the pitch error corrected per cycle.
 const TUNING_GAIN: f64 = 0.5;
 
@@ -110,6 +121,41 @@ pub enum Drive {
     /// Regulated aerodynamic negative damping (see the module docs).
     #[default]
     Regulated,
+}
+
+/// Whether the glottis hears its tract: source–tract coupling.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub enum Coupling {
+    /// The paper's uncoupled form: the flow of eq. (13) and the force of eq. (12) from Ps
+    /// alone, as if the glottis opened into free air; the tube takes the flow through a
+    /// constant glottal reflection.
+    #[default]
+    Off,
+    /// The flow through the glottis follows from the transglottal pressure, Ps minus the
+    /// pressure the tube has just above the glottis, solved on every step of the tube
+    /// (Titze 2008, see `tract::Tube::set_coupled`), and the force is eq. (10) with the
+    /// same supraglottal pressure ([`crate::glottis::Glottis::set_supraglottal_pressure`]).
+    /// The formant filter and the `none` tract have no such pressure: with them it
+    /// changes nothing.
+    On,
+}
+
+impl Coupling {
+    /// Both settings.
+    pub const ALL: [Self; 2] = [Self::Off, Self::On];
+
+    /// Short name, as on the command line.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::Off => "off",
+            Self::On => "on",
+        }
+    }
+
+    /// The setting with this short name.
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|c| c.name() == name)
+    }
 }
 
 /// Oversampling and band-limited corners.
@@ -407,6 +453,16 @@ pub struct VoiceSource {
     /// Measured own period × √(K/M)/2π: the tuning correction.
     warp: f64,
     regulation_per_s: f64,
+    /// The drive that makes up for the coupling's damping, 1/s (see
+    /// [`MAX_COUPLING_MAKE_UP`]); 0 uncoupled.
+    sustain_per_s: f64,
+    /// Since the last cycle, in the fold's own time: the work the supraglottal pressure
+    /// did on the fold, J, and ∫M·Ẋ1² dt, J·s... (the work a unit of negative damping
+    /// would do), kg·m²/s.
+    coupling_work_j: f64,
+    motion_kg_m2_per_s: f64,
+    /// Whether the fold feels a supraglottal pressure ([`Coupling::On`] with a tube).
+    coupled: bool,
     /// Whether `regulation_per_s` comes from a measured cycle.
     regulated: bool,
     fs_hz: f64,
@@ -443,6 +499,10 @@ impl VoiceSource {
             f_linear_hz: linear_frequency_hz(p),
             warp: 1.0,
             regulation_per_s: 0.0,
+            sustain_per_s: 0.0,
+            coupling_work_j: 0.0,
+            motion_kg_m2_per_s: 0.0,
+            coupled: false,
             regulated: false,
             fs_hz,
             decimators: [Decimator::new(2), Decimator::new(4), Decimator::new(8)],
@@ -521,6 +581,9 @@ impl VoiceSource {
         self.fade = 0.0;
         self.tracker = CycleTracker::new();
         self.regulation_per_s = 0.0;
+        self.sustain_per_s = 0.0;
+        self.coupling_work_j = 0.0;
+        self.motion_kg_m2_per_s = 0.0;
         self.regulated = true;
         self.decimators.iter_mut().for_each(Decimator::clear);
         self.last_flow_m3_per_s = 0.0;
@@ -623,6 +686,24 @@ impl VoiceSource {
         self.settings.drive = drive;
     }
 
+    /// Whether the fold is coupled to a tract (the voice's [`Coupling::On`] with a tube):
+    /// the regulated drive then learns the damping the coupling adds (see
+    /// [`MAX_COUPLING_MAKE_UP`]).
+    pub fn set_coupled(&mut self, coupled: bool) {
+        self.coupled = coupled;
+        if !coupled {
+            self.sustain_per_s = 0.0;
+        }
+    }
+
+    /// The supraglottal pressure that the force of both folds feels, Pa (0: the paper's
+    /// uncoupled eq. 12; see [`Coupling`]).
+    #[inline]
+    pub fn set_supraglottal_pressure(&mut self, pr_pa: f64) {
+        self.fold.glottis.set_supraglottal_pressure(pr_pa);
+        self.fading.glottis.set_supraglottal_pressure(pr_pa);
+    }
+
     /// Chooses the contact law of both folds (the one sounding and the one fading out).
     pub fn set_contact(&mut self, contact: Contact) {
         if contact != self.settings.contact {
@@ -694,7 +775,7 @@ impl VoiceSource {
                 let regulation = if self.regulated {
                     self.regulation_per_s
                 } else {
-                    REGULATOR_GAIN * self.f_linear_hz
+                    REGULATOR_GAIN * self.f_linear_hz + self.sustain_per_s
                 };
                 self.fold.glottis.damping_per_mass_per_s() + regulation
             }
@@ -717,6 +798,9 @@ impl VoiceSource {
             return;
         }
         self.fold.glottis.flush_tiny();
+        if self.coupled {
+            self.measure_coupling(h_s);
+        }
         if let Some(cycle) = self.tracker.track(x1, h_s) {
             self.on_cycle(cycle, steps.target_m);
         } else if self.tracker.since_crossing_s > STALL_PERIODS / self.f_linear_hz {
@@ -742,6 +826,20 @@ impl VoiceSource {
         }
     }
 
+    /// Adds one step's work of the supraglottal pressure on the fold: the part of eq.
+    /// (10)'s force that Pr adds, `S_M·Pr·(1 − (1 − A2/A1)/kt)` while A1 > A2 and `S_M·Pr`
+    /// otherwise, times Ẋ1.
+    #[inline]
+    fn measure_coupling(&mut self, h_s: f64) {
+        let p = &self.settings.params;
+        let s = &self.fold.last;
+        let (_, v) = self.fold.glottis.state();
+        let kinetic = if s.a1_m2 > s.a2_m2 { (1.0 - s.a2_m2 / s.a1_m2) / p.kt } else { 0.0 };
+        let force_n = p.sm_m2 * self.fold.glottis.supraglottal_pressure_pa() * (1.0 - kinetic);
+        self.coupling_work_j += force_n * v * h_s;
+        self.motion_kg_m2_per_s += p.m_kg * v * v * h_s;
+    }
+
     /// Once per cycle: correct the tuning and the drive.
     fn on_cycle(&mut self, cycle: Cycle, target_m: f64) {
         if cycle.period_s > 0.0 && cycle.amplitude_m > 1e-7 {
@@ -761,7 +859,14 @@ impl VoiceSource {
         let g = (REGULATOR_GAIN * (1.0 - ratio * ratio)).max(-MAX_BRAKING);
         let g = if g.is_finite() { g } else { -MAX_BRAKING };
         // The air first makes up for the tissue's own damping B/M, then regulates.
-        self.regulation_per_s = g / period;
+        if self.coupled && self.motion_kg_m2_per_s > 0.0 {
+            let most = MAX_COUPLING_MAKE_UP * core::f64::consts::TAU * self.f_linear_hz;
+            self.sustain_per_s =
+                (-self.coupling_work_j / self.motion_kg_m2_per_s).clamp(-most, most);
+        }
+        self.coupling_work_j = 0.0;
+        self.motion_kg_m2_per_s = 0.0;
+        self.regulation_per_s = g / period + self.sustain_per_s;
         self.regulated = true;
     }
 }

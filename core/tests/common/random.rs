@@ -4,7 +4,7 @@ use fulcrum_core::dsp::Noise;
 use fulcrum_core::engine::Event;
 use fulcrum_core::glottis::{Contact, Model, ParamId};
 use fulcrum_core::tract::TractKind;
-use fulcrum_core::voice::{Drive, MAX_VOICES, Patch, Quality, VoiceMode};
+use fulcrum_core::voice::{Coupling, Drive, MAX_VOICES, Patch, Quality, VoiceMode};
 use fulcrum_core::vowel::Vowel;
 
 /// A value drawn uniformly (or log-uniformly, for ranges of positive values spanning more
@@ -30,6 +30,7 @@ pub fn random_patch(noise: &mut Noise) -> Patch {
     p.drive = pick(noise, &[Drive::Paper, Drive::Regulated]);
     p.quality = pick(noise, &Quality::ALL);
     p.contact = pick(noise, &[Contact::Paper, Contact::Sealed]);
+    p.coupling = pick(noise, &Coupling::ALL);
     p.tract = pick(noise, &TractKind::ALL);
     p.tract_length_cm = across(noise, 8.0, 25.0);
     p.vowel_a = pick(noise, &Vowel::ALL);
