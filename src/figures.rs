@@ -1,7 +1,9 @@
 //! The paper's figures: Figs. 3–6 as PNGs and their measures as a Markdown table, from the
 //! cases of [`fulcrum_core::offline::paper`] at the paper's sample rate; and the vowels: the spectra
-//! of the ten vowels sung through both tracts with their formants, and a table of them.
+//! of the ten vowels sung through both tracts with their formants, and a table of them;
+//! and the glottal flow of the instrument's voice coupled to its tract and not.
 
+mod coupling;
 pub(crate) mod plot;
 mod vowels;
 
@@ -78,9 +80,10 @@ impl From<VoiceError> for FiguresError {
     }
 }
 
-/// Renders the paper's cases and writes `fig3.png` … `fig6.png` and `metrics.md` into
-/// `out_dir` (created if needed), then the vowels' `vowels.png` and `vowels.md`, each file
-/// appearing whole or not at all. Returns the paths written, in that order.
+/// Renders the paper's cases and writes `fig3.png` … `fig6.png` and `metrics.md` (with
+/// the coupled and uncoupled pulses' measures after the paper's) into `out_dir` (created
+/// if needed), then the vowels' `vowels.png` and `vowels.md`, then `coupling.png`, each
+/// file appearing whole or not at all. Returns the paths written, in that order.
 pub fn write_figures(out_dir: &Path) -> Result<Vec<PathBuf>, FiguresError> {
     fs::create_dir_all(out_dir).map_err(|e| output_error(out_dir, &e))?;
     plot::register_embedded_font().map_err(|e| FiguresError::Font(e.to_string()))?;
@@ -97,12 +100,17 @@ pub fn write_figures(out_dir: &Path) -> Result<Vec<PathBuf>, FiguresError> {
         plot::write_png(&path, figure).map_err(|e| output_error(&path, &e))?;
         written.push(path);
     }
-    written.push(write_text(out_dir, "metrics.md", &cases.metrics_markdown())?);
+    let pulses = coupling::Pulses::render()?;
+    let metrics = cases.metrics_markdown() + &pulses.markdown();
+    written.push(write_text(out_dir, "metrics.md", &metrics)?);
     let vowels = vowels::Vowels::render()?;
     let path = out_dir.join("vowels.png");
     plot::write_png(&path, &vowels.figure()).map_err(|e| output_error(&path, &e))?;
     written.push(path);
     written.push(write_text(out_dir, "vowels.md", &vowels.markdown())?);
+    let path = out_dir.join("coupling.png");
+    plot::write_png(&path, &pulses.figure()).map_err(|e| output_error(&path, &e))?;
+    written.push(path);
     Ok(written)
 }
 
@@ -409,11 +417,13 @@ mod tests {
                 "fig6.png",
                 "metrics.md",
                 "vowels.png",
-                "vowels.md"
+                "vowels.md",
+                "coupling.png"
             ]
         );
         let pngs = files[..4].iter().map(|p| (p, plot::SIZE_PX));
-        for (png, size) in pngs.chain([(&files[5], vowels::SIZE_PX)]) {
+        let others = [(&files[5], vowels::SIZE_PX), (&files[7], plot::SIZE_PX)];
+        for (png, size) in pngs.chain(others) {
             let bytes = fs::read(png).unwrap();
             assert_eq!(png_size(&bytes), size, "{}", png.display());
             assert!(bytes.len() > 30_000, "{} is only {} bytes", png.display(), bytes.len());
@@ -421,6 +431,8 @@ mod tests {
         let table = fs::read_to_string(&files[4]).unwrap();
         let rows = table.lines().filter(|l| l.starts_with("| Fig.")).count();
         assert_eq!(rows, 1 + FIG4_R.len() + FIG5_X0_M.len() + 2, "{table}");
+        let pulses = table.lines().filter(|l| l.starts_with("| /")).count();
+        assert_eq!(pulses, 4, "{table}");
         let table = fs::read_to_string(&files[6]).unwrap();
         let rows = table.lines().filter(|l| l.starts_with("| ") && l.contains(" /")).count();
         // Each vowel for each voice type.

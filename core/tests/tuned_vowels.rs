@@ -11,7 +11,7 @@ use fulcrum_core::offline::analysis::pitch_hz;
 use fulcrum_core::offline::formant_measure::{impulse_response, lpc_formants_hz, resonances_hz};
 use fulcrum_core::offline::tune::{self, AREA_BOUNDS_CM2};
 use fulcrum_core::tract::{ShapeSet, Tract, TractKind, TractParams, Tube};
-use fulcrum_core::voice::{Patch, midi_to_hz};
+use fulcrum_core::voice::{Coupling, Patch, midi_to_hz};
 use fulcrum_core::vowel::{Speaker, TunedShapes, Vowel, VowelData};
 
 mod common;
@@ -241,19 +241,20 @@ fn rendered_notes_sing_the_targets() {
 }
 
 /// Every voice type sings in tune over its pitch range (`VoiceType::pitch_range_midi`),
-/// every sixth note and the top one, within 3 cents at 48 kHz, through its tuned tube.
+/// every sixth note and the top one, within 3 cents at 48 kHz, through its tuned tube,
+/// coupled to it and not (the tuning follows the pitch the coupling pulls the fold to).
 #[test]
 fn every_voice_type_is_in_tune_over_its_range() {
     let fs = 48_000.0;
     let mut worst = 0.0f64;
-    for voice in [VoiceType::MAN, VoiceType::WOMAN, VoiceType::CHILD, VoiceType::new(0.5).unwrap()]
-    {
+    let voices = [VoiceType::MAN, VoiceType::WOMAN, VoiceType::CHILD, VoiceType::new(0.5).unwrap()];
+    for (voice, coupling) in voices.into_iter().flat_map(|v| Coupling::ALL.map(|c| (v, c))) {
         let (lo, hi) = voice.pitch_range_midi();
         let mut keys: Vec<u8> = (lo..=hi).step_by(6).chain([hi]).collect();
         keys.dedup();
         let mut row = Vec::new();
         for &key in &keys {
-            let patch = Patch::plain().for_voice(voice);
+            let patch = Patch { coupling, ..Patch::plain().for_voice(voice) };
             let mut e = Engine::new(patch, fs).unwrap();
             e.handle(Event::NoteOn { key, velocity: 1.0 });
             let skip = (0.3 * fs) as usize;
@@ -264,7 +265,7 @@ fn every_voice_type_is_in_tune_over_its_range() {
             worst = worst.max(c.abs());
             row.push(format!("{c:+.2}"));
         }
-        println!("{voice} notes {keys:?}: {} cents", row.join(" "));
+        println!("{voice}, coupling {}, notes {keys:?}: {} cents", coupling.name(), row.join(" "));
     }
     assert!(worst <= 3.0, "off by {worst:.2} cents");
 }

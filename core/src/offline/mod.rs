@@ -4,6 +4,7 @@
 
 pub mod analysis;
 pub mod formant_measure;
+pub mod glottal_pulse;
 pub mod paper;
 pub mod preset;
 pub mod simulate;
