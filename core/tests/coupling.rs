@@ -6,6 +6,7 @@
 
 use fulcrum_core::VoiceType;
 use fulcrum_core::engine::{Engine, Event};
+use fulcrum_core::glottis::Model;
 use fulcrum_core::offline::analysis::pitch_hz;
 use fulcrum_core::offline::glottal_pulse::{Pulse, sing};
 use fulcrum_core::tract::TractKind;
@@ -67,15 +68,19 @@ fn note(patch: Patch, fs: f64, key: u8, seconds: f64) -> Vec<f64> {
     (0..(seconds * fs) as usize).map(|_| e.tick()).collect()
 }
 
-/// A coupled /ɑ/ and /i/ at every host rate from 44.1 to 192 kHz and every quality stays
-/// finite, bounded and within 3 cents of its note, low and high in the man's range.
+/// A coupled /ɑ/ and /i/ at every host rate from 44.1 to 192 kHz and every quality, with
+/// both models, stays finite, bounded and within 3 cents of its note, low and high in the
+/// man's range.
 #[test]
 fn coupled_notes_are_stable_and_in_tune_at_every_rate_and_quality() {
     let mut worst: f64 = 0.0;
     for fs in [44_100.0, 48_000.0, 96_000.0, 192_000.0] {
         for quality in Quality::ALL {
-            for (vowel, key) in [(Vowel::Aa, 40), (Vowel::Iy, 64)] {
+            let cases =
+                Model::ALL.into_iter().flat_map(|m| [(m, Vowel::Aa, 40), (m, Vowel::Iy, 64)]);
+            for (model, vowel, key) in cases {
                 let patch = Patch {
+                    model,
                     quality,
                     vowel_a: vowel,
                     coupling: Coupling::On,
@@ -85,7 +90,7 @@ fn coupled_notes_are_stable_and_in_tune_at_every_rate_and_quality() {
                 assert!(x.iter().all(|v| v.is_finite() && v.abs() < 10.0), "{fs} {quality:?}");
                 let f = midi_to_hz(f64::from(key));
                 let got = pitch_hz(&x[(0.3 * fs) as usize..], fs, f / 1.5, f * 1.5)
-                    .unwrap_or_else(|| panic!("no pitch at {fs} Hz, {quality:?}, {vowel:?}"));
+                    .unwrap_or_else(|| panic!("no pitch: {model} {vowel:?} {fs} Hz {quality:?}"));
                 let cents = 1200.0 * (got / f).log2();
                 worst = worst.max(cents.abs());
             }

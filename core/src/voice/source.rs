@@ -77,10 +77,12 @@ const MAX_BRAKING: f64 = 4.0;
 /// Coupled, the supraglottal pressure in eq. (10)'s force damps the seesaw: the flow
 /// follows the exit, which moves against the entry (eq. 4), and the pressure that the
 /// tract's inertance builds as the flow rises pushes the entry back while it moves (at
-/// the defaults several times the tissue's own B). The regulated drive makes it up as it
-/// makes up B: each cycle it measures the work the supraglottal pressure did on the fold
-/// and adds the negative damping that returns it over the next cycle
-/// ([`VoiceSource::set_coupled`]).
+/// the defaults several times the tissue's own B; it silences the surface-wave model and
+/// the paper's drive alike). The drive makes it up as the regulated drive makes up B:
+/// each cycle it measures the work the supraglottal pressure did on the fold and adds
+/// the negative (or positive) damping that returns it over the next cycle, with every
+/// model and drive ([`VoiceSource::set_coupled`]). The coupling then shapes the flow,
+/// the motion and the pitch, but adds or takes no energy of its own over a cycle.
 const MAX_COUPLING_MAKE_UP: f64 = 2.0;
 
 /// Fraction of the pitch error corrected per cycle.
@@ -779,7 +781,9 @@ impl VoiceSource {
                 };
                 self.fold.glottis.damping_per_mass_per_s() + regulation
             }
-            _ => 0.0,
+            // The surface-wave model and the paper's drive have no regulation, but
+            // coupled, the work the tract's pressure takes is returned all the same.
+            _ => self.sustain_per_s,
         };
         self.fold.glottis.set_drive(drive);
         let mut sub = self.fold.step(h_s, self.settings.quality.blamp);
