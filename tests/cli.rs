@@ -139,6 +139,34 @@ fn bad_input_is_one_line_exit_2_and_no_file() {
     assert_rejected(&["render", "--note", "57", "--voice", "boy", "--wav", "WAV"], "boy");
     assert_rejected(&["render", "--note", "57", "--voice", "2.5", "--wav", "WAV"], "2.5");
     assert_rejected(&["render", "--note", "57", "--shapes", "ct", "--wav", "WAV"], "ct");
+    assert_rejected(&["render", "--note", "57", "--coupling", "yes", "--wav", "WAV"], "yes");
+}
+
+/// `--coupling on` changes what the tube sings and leaves the formant filter's sound as
+/// it was.
+#[test]
+fn coupling_changes_the_tube_and_not_the_formant_filter() {
+    let dir = scratch("coupling");
+    let render = |tract: &str, coupling: &str| {
+        let wav = dir.join(format!("{tract}-{coupling}.wav"));
+        let out = fulcrum(&[
+            "render",
+            "--note",
+            "45",
+            "--tract",
+            tract,
+            "--coupling",
+            coupling,
+            "--duration",
+            "0.3",
+            "--wav",
+            s(&wav),
+        ]);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        std::fs::read(&wav).unwrap()
+    };
+    assert_ne!(render("tube", "on"), render("tube", "off"));
+    assert_eq!(render("formant", "on"), render("formant", "off"));
 }
 
 /// `--voice` picks the voice's tract: a woman's /i/ is a different sound from a man's,
