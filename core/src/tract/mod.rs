@@ -3,7 +3,8 @@
 //!
 //! Two tracts and a bypass, behind one type, [`Tract`]:
 //! - [`Tube`]: a Kelly-Lochbaum lossless tube, the physical model. The flow enters at the
-//!   glottis end through a constant glottal reflection; the lips are Flanagan's radiation
+//!   glottis end through a constant glottal reflection, or, coupled, as the flow the
+//!   transglottal pressure drives ([`Tube::set_coupled`]); the lips are Flanagan's radiation
 //!   impedance (the default) or an ideal open end ([`LipModel`]); a small propagation loss can be
 //!   added; the output is the far-field pressure `ρ/(4πr)·dU_lips/dt` of the flow out of
 //!   the lips.

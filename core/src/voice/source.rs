@@ -41,6 +41,19 @@
 //! explicit start; this is silent because the flow of eq. (13) scales with √Ps and the
 //! pressure envelope starts from zero.
 //!
+//! # Coupling
+//!
+//! Coupled to the tube ([`Coupling::On`]), the force is eq. (10) with the pressure above
+//! the glottis, and in the seesaw that pressure damps the fold: the flow follows the
+//! exit, which moves against the entry (eq. 4), so the pressure the tract's inertance
+//! builds as the flow rises pushes the entry back while it moves, several times the
+//! tissue's own B at the defaults (it silenced the surface-wave model). The drive makes
+//! it up as the regulated drive makes up B: each cycle it measures the work the
+//! supraglottal pressure did on the fold and adds the negative (or positive) damping
+//! that returns it over the next cycle, with every model and drive. The coupling then
+//! shapes the flow, the motion and the pitch (which the tuning follows), but adds or
+//! takes no energy of its own over a cycle.
+//!
 //! # Closure corners: antialiasing
 //!
 //! With [`Contact::Sealed`] the flow is continuous but its slope jumps at every closure
@@ -72,17 +85,8 @@ const REGULATOR_GAIN: f64 = 0.5;
 /// Strongest braking of the regulator, in units of 1/T: the swing falls by e^−2 per cycle.
 const MAX_BRAKING: f64 = 4.0;
 
-/// Largest make-up for the coupling's damping, in units of the fold's √(K/M) (rad/s).
-///
-/// Coupled, the supraglottal pressure in eq. (10)'s force damps the seesaw: the flow
-/// follows the exit, which moves against the entry (eq. 4), and the pressure that the
-/// tract's inertance builds as the flow rises pushes the entry back while it moves (at
-/// the defaults several times the tissue's own B; it silences the surface-wave model and
-/// the paper's drive alike). The drive makes it up as the regulated drive makes up B:
-/// each cycle it measures the work the supraglottal pressure did on the fold and adds
-/// the negative (or positive) damping that returns it over the next cycle, with every
-/// model and drive ([`VoiceSource::set_coupled`]). The coupling then shapes the flow,
-/// the motion and the pitch, but adds or takes no energy of its own over a cycle.
+/// Largest make-up for the coupling's damping, in units of the fold's √(K/M) (rad/s):
+/// see the module docs, *Coupling*.
 const MAX_COUPLING_MAKE_UP: f64 = 2.0;
 
 /// Fraction of the pitch error corrected per cycle.
@@ -459,8 +463,8 @@ pub struct VoiceSource {
     /// [`MAX_COUPLING_MAKE_UP`]); 0 uncoupled.
     sustain_per_s: f64,
     /// Since the last cycle, in the fold's own time: the work the supraglottal pressure
-    /// did on the fold, J, and ∫M·Ẋ1² dt, J·s... (the work a unit of negative damping
-    /// would do), kg·m²/s.
+    /// did on the fold, J, and ∫M·Ẋ1² dt, kg·m²/s (the work a negative damping of 1/s
+    /// would do, J·s).
     coupling_work_j: f64,
     motion_kg_m2_per_s: f64,
     /// Whether the fold feels a supraglottal pressure ([`Coupling::On`] with a tube).
@@ -689,8 +693,8 @@ impl VoiceSource {
     }
 
     /// Whether the fold is coupled to a tract (the voice's [`Coupling::On`] with a tube):
-    /// the regulated drive then learns the damping the coupling adds (see
-    /// [`MAX_COUPLING_MAKE_UP`]).
+    /// the drive then returns, each cycle, the work the supraglottal pressure took from
+    /// the fold in the last one (see the module docs, *Coupling*).
     pub fn set_coupled(&mut self, coupled: bool) {
         self.coupled = coupled;
         if !coupled {
