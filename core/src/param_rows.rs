@@ -152,6 +152,14 @@ macro_rules! param_rows {
                 default: 0.0, kind: Kind::Choice(CONTACTS), display: plain("", 0),
                 smoothing_s: 0.0, per_note: false, host: true, since: V0_1,
             }
+            Coupling {
+                field: coupling: Coupling,
+                id: "coupling", key: "coupling", name: "Coupling",
+                help: "Source–tract coupling: off, the paper's glottis opening into free air; on, its flow driven by Ps minus the tube's pressure above it (Titze 2008), which skews the pulse and sharpens its closure. No effect with the formant filter or no tract.",
+                group: Group::Glottis, unit: "", min: 0.0, max: last(COUPLINGS), default: 0.0,
+                kind: Kind::Choice(COUPLINGS), display: plain("", 0), smoothing_s: 0.0,
+                per_note: false, host: true, since: V0_2,
+            }
             Tract {
                 field: tract: TractKind,
                 id: "tract", key: "tract", name: "Tract",

@@ -9,7 +9,7 @@ use super::{Choice, Display, Group, Kind, ParamInfo, Scale};
 use crate::glottis::{Contact, Model};
 use crate::param_rows::param_rows;
 use crate::tract::{DEFAULT_TRACT_LENGTH_CM, ShapeSet, TRACT_LENGTH_RANGE_CM, TractKind};
-use crate::voice::{Drive, MAX_VOICES, Patch, Quality, VoiceMode};
+use crate::voice::{Coupling, Drive, MAX_VOICES, Patch, Quality, VoiceMode};
 use crate::voice_type::VoiceType;
 use crate::vowel::Vowel;
 
@@ -27,6 +27,9 @@ const DRIVE_OF: [Drive; 2] = [Drive::Regulated, Drive::Paper];
 const CONTACTS: &[Choice] =
     &[Choice { id: "sealed", name: "Sealed" }, Choice { id: "paper", name: "Paper (leak)" }];
 const CONTACT_OF: [Contact; 2] = [Contact::Sealed, Contact::Paper];
+
+/// In the order of [`Coupling::ALL`].
+const COUPLINGS: &[Choice] = &[Choice { id: "off", name: "Off" }, Choice { id: "on", name: "On" }];
 
 const TRACTS: &[Choice] = &[
     Choice { id: "tube", name: "Tube" },
@@ -172,6 +175,7 @@ choice_values! {
     Model => MODEL_OF,
     Drive => DRIVE_OF,
     Contact => CONTACT_OF,
+    Coupling => Coupling::ALL,
     TractKind => TRACT_OF,
     Vowel => Vowel::ALL,
     ShapeSet => ShapeSet::ALL,

@@ -5,7 +5,7 @@ use crate::tract::{ShapeSet, TractKind, TractParams};
 use crate::voice_type::VoiceType;
 use crate::vowel::Vowel;
 
-use super::source::{Drive, Quality, SourceSettings};
+use super::source::{Coupling, Drive, Quality, SourceSettings};
 use crate::param_rows::param_rows;
 
 /// How notes map to voices.
