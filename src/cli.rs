@@ -208,7 +208,9 @@ impl RenderArgs {
             (Some(path), _) => {
                 let bytes = std::fs::read(path)
                     .map_err(|e| format!("cannot read `{}`: {e}", path.display()))?;
-                Some(midi::read_events(&bytes).map_err(|e| format!("`{}`: {e}", path.display()))?)
+                let mpe = self.patch(Patch::default())?.mpe;
+                let events = midi::read_events(&bytes, mpe);
+                Some(events.map_err(|e| format!("`{}`: {e}", path.display()))?)
             }
             (None, Some(key)) => {
                 let velocity = f64::from(self.velocity) / 127.0;

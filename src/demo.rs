@@ -28,7 +28,7 @@ pub fn run(out: &Path) -> Result<(), String> {
         patch: Patch::default(),
         fs_hz: FS_HZ,
         duration_s: 0.0,
-        events: Some(midi::read_events(PHRASE)?),
+        events: Some(midi::read_events(PHRASE, false)?),
         x1_start_m: DEFAULT_X1_START_M,
         trace: None,
         wav: Some(out.join("phrase.wav")),

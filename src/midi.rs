@@ -1,8 +1,8 @@
 //! Standard MIDI files as timed engine events: every track merged, ticks turned into
 //! seconds through the file's tempo map (metrical timing) or its SMPTE rate (timecode).
 
-use fulcrum_core::engine::Event;
-use midly::{MetaMessage, MidiMessage, Smf, Timing, TrackEventKind};
+use fulcrum_core::engine::{Event, MidiInput};
+use midly::{MetaMessage, Smf, Timing, TrackEventKind};
 
 /// An engine event at a time from the start of the file, s.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -16,11 +16,15 @@ pub struct TimedEvent {
 /// Tempo before the first tempo event: 120 beats per minute (Standard MIDI File 1.0).
 const DEFAULT_MICROS_PER_BEAT: f64 = 500_000.0;
 
-/// The events of a standard MIDI file, in time order. Channels are merged (Fulcrum is one
-/// instrument); controllers 1 (modulation), 64 (sustain), 120 (all sound off), 121 (reset
-/// all controllers) and 123 (all notes off), pitch bend, note-on and note-off are kept,
-/// everything else is ignored.
-pub fn read_events(bytes: &[u8]) -> Result<Vec<TimedEvent>, String> {
+/// The events of a standard MIDI file, in time order, read as the plugin reads MIDI
+/// ([`MidiInput`]): plain MIDI merges the channels into one instrument, and with `mpe`
+/// (the "MPE" parameter), or from an MPE configuration message in the file on, each
+/// member channel's note has its own bend, pressure and brightness. Notes, pitch bend,
+/// channel and key pressure, controllers 1 (modulation), 64 (sustain), 74 (an MPE note's
+/// brightness), 120 (all sound off), 121 (reset all controllers) and 123 (all notes off),
+/// and the registered parameters 0 (an MPE zone's bend range) and 6 (MPE configuration)
+/// are kept; everything else is ignored.
+pub fn read_events(bytes: &[u8], mpe: bool) -> Result<Vec<TimedEvent>, String> {
     let smf = Smf::parse(bytes).map_err(|e| format!("not a standard MIDI file: {e}"))?;
     // (tick, track, index) keeps the file's order for events at the same tick.
     let mut timeline: Vec<(u64, usize, usize, TrackEventKind)> = Vec::new();
@@ -36,6 +40,9 @@ pub fn read_events(bytes: &[u8]) -> Result<Vec<TimedEvent>, String> {
     let mut events = Vec::new();
     let (mut last_tick, mut time_s) = (0u64, 0.0f64);
     let mut micros_per_beat = DEFAULT_MICROS_PER_BEAT;
+    let mut input = MidiInput::new();
+    input.set_mpe(mpe);
+    let mut raw = Vec::with_capacity(3);
     for (tick, _, _, kind) in timeline {
         let seconds_per_tick = match smf.header.timing {
             Timing::Metrical(tpb) => micros_per_beat * 1e-6 / f64::from(tpb.as_int().max(1)),
@@ -47,35 +54,14 @@ pub fn read_events(bytes: &[u8]) -> Result<Vec<TimedEvent>, String> {
             TrackEventKind::Meta(MetaMessage::Tempo(t)) => {
                 micros_per_beat = f64::from(t.as_int()).max(1.0);
             }
-            TrackEventKind::Midi { message, .. } => {
-                if let Some(event) = engine_event(message) {
-                    events.push(TimedEvent { time_s, event });
-                }
+            TrackEventKind::Midi { channel, message } => {
+                raw.clear();
+                let live = midly::live::LiveEvent::Midi { channel, message };
+                live.write_std(&mut raw).map_err(|e| format!("unreadable MIDI message: {e}"))?;
+                input.message(&raw, |event: Event| events.push(TimedEvent { time_s, event }));
             }
             _ => {}
         }
     }
     Ok(events)
-}
-
-fn engine_event(message: MidiMessage) -> Option<Event> {
-    Some(match message {
-        MidiMessage::NoteOn { key, vel } => {
-            Event::NoteOn { key: key.as_int(), velocity: f64::from(vel.as_int()) / 127.0 }
-        }
-        MidiMessage::NoteOff { key, .. } => Event::NoteOff { key: key.as_int() },
-        MidiMessage::PitchBend { bend } => Event::PitchBend(bend.as_f64()),
-        MidiMessage::Controller { controller, value } => {
-            let v = f64::from(value.as_int()) / 127.0;
-            match controller.as_int() {
-                1 => Event::ModWheel(v),
-                64 => Event::Sustain(value.as_int() >= 64),
-                120 => Event::AllSoundOff,
-                121 => Event::ResetControllers,
-                123 => Event::AllNotesOff,
-                _ => return None,
-            }
-        }
-        _ => return None,
-    })
 }

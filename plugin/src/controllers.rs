@@ -27,16 +27,14 @@
 //! curve straight onto a hidden controller parameter loses at most the one point that
 //! lands on 0.5, and the controller holds the previous value there.
 //!
-//! Pitch bend and channel pressure are not controllers here: a restored pitch bend of 0.5
-//! is the wheel at its centre, which it is after a load, and the engine takes no channel
-//! pressure.
+//! Channel pressure follows the same rule (an echoed 0.5 would lift every note's
+//! pressure halfway). Pitch bend does not: a restored pitch bend of 0.5 is the wheel at
+//! its centre, which it is after a load.
 //!
 //! The damper pedal is down from 64 of 127, as MIDI 1.0 has it (0–63 up, 64–127 down).
 
-use fulcrum_core::engine::Event;
-use nice_plug::midi::control_change::{
-    ALL_NOTES_OFF, ALL_SOUND_OFF, DAMPER_PEDAL, MODULATION_MSB, RESET_ALL_CONTROLLERS,
-};
+#[cfg(test)]
+use fulcrum_core::engine::{Event, midi::plain_controller};
 
 /// What nice-plug's VST3 wrapper answers for a controller's value, and so what a host
 /// that restores or synchronises the parameters sends back.
@@ -45,24 +43,28 @@ pub const ECHOED_VALUE: f32 = 0.5;
 /// The damper pedal's lowest "down" value: 64 of 127.
 pub const PEDAL_DOWN: f32 = 64.0 / 127.0;
 
-/// The engine's event for MIDI control change `cc` at normalised `value`, if it has one.
-pub fn controller_event(cc: u8, value: f32) -> Option<Event> {
-    if value == ECHOED_VALUE {
+/// The 7-bit MIDI value of a controller's (or channel pressure's) normalised `value`;
+/// `None` for the echoed value, which is not a performance.
+pub fn midi_value(value: f32) -> Option<u8> {
+    if value == ECHOED_VALUE || !value.is_finite() {
         return None;
     }
-    Some(match cc {
-        MODULATION_MSB => Event::ModWheel(f64::from(value)),
-        DAMPER_PEDAL => Event::Sustain(value >= PEDAL_DOWN),
-        ALL_SOUND_OFF => Event::AllSoundOff,
-        RESET_ALL_CONTROLLERS => Event::ResetControllers,
-        ALL_NOTES_OFF => Event::AllNotesOff,
-        _ => return None,
-    })
+    Some((value.clamp(0.0, 1.0) * 127.0).round() as u8)
+}
+
+/// The engine's event for a controller that acts on the whole instrument, `cc` at
+/// normalised `value`.
+#[cfg(test)]
+fn controller_event(cc: u8, value: f32) -> Option<Event> {
+    plain_controller(cc, midi_value(value)?)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use nice_plug::midi::control_change::{
+        ALL_NOTES_OFF, ALL_SOUND_OFF, DAMPER_PEDAL, MODULATION_MSB, RESET_ALL_CONTROLLERS,
+    };
 
     /// A 7-bit MIDI value as the wrappers normalise it.
     fn midi(k: u8) -> f32 {
@@ -86,7 +88,7 @@ mod tests {
             assert_ne!(midi(k), ECHOED_VALUE);
             assert_eq!(
                 controller_event(MODULATION_MSB, midi(k)),
-                Some(Event::ModWheel(f64::from(midi(k))))
+                Some(Event::ModWheel(f64::from(k) / 127.0))
             );
         }
     }

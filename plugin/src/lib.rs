@@ -18,8 +18,9 @@ pub mod state;
 use std::num::NonZeroU32;
 use std::sync::Arc;
 
-use fulcrum_core::engine::{Engine, Event};
-use fulcrum_core::voice::Patch;
+use fulcrum_core::engine::{Engine, Event, Expression, MidiInput, NoteRef};
+use fulcrum_core::voice::{MAX_VOICES, Patch};
+use nice_plug::midi::{Channel, Key, VoiceID};
 use nice_plug::prelude::*;
 use nice_plug_egui::{EguiEditor, EguiEditorState};
 
@@ -34,6 +35,8 @@ pub struct Fulcrum {
     engine: Option<Engine>,
     /// The patch last given to the engine.
     patch: Patch,
+    /// MIDI channel messages read plain or as MPE.
+    midi: MidiInput,
     /// The scope's audio-side end.
     scope: ScopeWriter,
     /// The on-screen keyboard's audio-side end.
@@ -51,6 +54,7 @@ impl Default for Fulcrum {
             params: Arc::new(FulcrumParams::default()),
             engine: None,
             patch: Patch::default(),
+            midi: MidiInput::new(),
             scope,
             keys,
             link,
@@ -59,21 +63,110 @@ impl Default for Fulcrum {
     }
 }
 
-/// The engine's event for a note event, if it has one.
-fn engine_event(event: &PluginNoteEvent<Fulcrum>) -> Option<Event> {
+/// Hands a host's note event to the engine: notes, MIDI channel messages (through
+/// `midi`, plain or MPE), CLAP note expressions and polyphonic modulation. Monophonic
+/// automation of a parameter that has polyphonic modulation needs nothing here: each
+/// note's offset is added to the parameter's value as it stands.
+fn handle_event(
+    engine: &mut Engine,
+    midi: &mut MidiInput,
+    params: &FulcrumParams,
+    event: &PluginNoteEvent<Fulcrum>,
+) {
+    let mut emit = |e: Event| engine.handle(e);
+    match *event {
+        NoteEvent::NoteOn { voice_id, channel, key, velocity, .. } => {
+            if let Some(key) = key.number() {
+                let channel = channel.number().unwrap_or(0);
+                midi.note_on(channel, key, f64::from(velocity), voice_id.id(), emit);
+            }
+        }
+        NoteEvent::NoteOff { voice_id, channel, key, .. }
+        | NoteEvent::Choke { voice_id, channel, key, .. } => match key.number() {
+            Some(key) => midi.note_off(channel.number().unwrap_or(0), key, voice_id.id(), emit),
+            None => emit(Event::AllNotesOff),
+        },
+        NoteEvent::MidiPitchBend { channel, value, .. } => {
+            midi.pitch_bend(channel, f64::from(value) * 2.0 - 1.0, emit);
+        }
+        NoteEvent::MidiChannelPressure { channel, pressure, .. } => {
+            if let Some(v) = controllers::midi_value(pressure) {
+                midi.channel_pressure(channel, f64::from(v) / 127.0, emit);
+            }
+        }
+        NoteEvent::MidiCC { channel, cc, value, .. } => {
+            if let Some(v) = controllers::midi_value(value) {
+                midi.controller(channel, cc, v, emit);
+            }
+        }
+        NoteEvent::PolyPressure { voice_id: VoiceID::Wildcard, channel, key, pressure, .. } => {
+            if let (Some(key), Some(channel)) = (key.number(), channel.number()) {
+                midi.poly_pressure(channel, key, f64::from(pressure), emit);
+            }
+        }
+        NoteEvent::PolyModulation { voice_id, poly_modulation_id, normalized_offset, .. } => {
+            if let Some((param, offset)) = params.poly_offset(poly_modulation_id, normalized_offset)
+            {
+                emit(Event::NoteModulation { note: NoteRef::Id(voice_id), param, offset });
+            }
+        }
+        _ => {
+            if let Some((voice_id, channel, key, expression)) = note_expression(event) {
+                let note = match (voice_id.id(), key.number()) {
+                    (Some(id), _) => NoteRef::Id(id),
+                    (None, Some(key)) => midi.note_ref(channel.number().unwrap_or(0), key),
+                    (None, None) => return,
+                };
+                emit(Event::NoteExpression { note, expression });
+            }
+        }
+    }
+}
+
+/// The note and the engine's expression of a note expression event: CLAP's values as
+/// nice-plug passes them on (pressure, vibrato, expression and brightness 0–1, tuning in
+/// semitones, volume a linear gain, pan −1–1); brightness 0.5 is none.
+fn note_expression(
+    event: &PluginNoteEvent<Fulcrum>,
+) -> Option<(VoiceID, Channel, Key, Expression)> {
+    let v = |x: f32| f64::from(x);
     Some(match *event {
-        NoteEvent::NoteOn { key, velocity, .. } => match key.number() {
-            Some(key) => Event::NoteOn { key, velocity: f64::from(velocity) },
-            None => return None,
-        },
-        NoteEvent::NoteOff { key, .. } | NoteEvent::Choke { key, .. } => match key.number() {
-            Some(key) => Event::NoteOff { key },
-            None => Event::AllNotesOff,
-        },
-        NoteEvent::MidiPitchBend { value, .. } => Event::PitchBend(f64::from(value) * 2.0 - 1.0),
-        NoteEvent::MidiCC { cc, value, .. } => return controllers::controller_event(cc, value),
+        NoteEvent::PolyPressure { voice_id, channel, key, pressure, .. } => {
+            (voice_id, channel, key, Expression::Pressure(v(pressure)))
+        }
+        NoteEvent::PolyTuning { voice_id, channel, key, tuning, .. } => {
+            (voice_id, channel, key, Expression::Tuning(v(tuning)))
+        }
+        NoteEvent::PolyVibrato { voice_id, channel, key, vibrato, .. } => {
+            (voice_id, channel, key, Expression::Vibrato(v(vibrato)))
+        }
+        NoteEvent::PolyBrightness { voice_id, channel, key, brightness, .. } => {
+            (voice_id, channel, key, Expression::Brightness(2.0 * v(brightness) - 1.0))
+        }
+        NoteEvent::PolyExpression { voice_id, channel, key, expression, .. } => {
+            (voice_id, channel, key, Expression::Breath(v(expression)))
+        }
+        NoteEvent::PolyVolume { voice_id, channel, key, gain, .. } => {
+            (voice_id, channel, key, Expression::Volume(v(gain)))
+        }
+        NoteEvent::PolyPan { voice_id, channel, key, pan, .. } => {
+            (voice_id, channel, key, Expression::Pan(v(pan)))
+        }
         _ => return None,
     })
+}
+
+/// Tells the host of every note that has ended since it was last asked, at `timing`.
+fn report_ended(engine: &mut Engine, context: &mut impl ProcessContext<Fulcrum>, timing: u32) {
+    while let Some(ended) = engine.take_ended() {
+        // A host that gives no output buffer asked for no note-end events.
+        let _ = context.try_send_event(NoteEvent::VoiceTerminated {
+            timing,
+            voice_id: ended.tag.id.map_or(VoiceID::Wildcard, VoiceID::ID),
+            channel: Channel::Number(ended.tag.channel),
+            key: Key::Number(ended.key),
+        });
+    }
 }
 
 impl Plugin for Fulcrum {
@@ -123,6 +216,7 @@ impl Plugin for Fulcrum {
         context: &mut impl ActivateContext<Self>,
     ) -> bool {
         self.patch = self.params.patch();
+        self.midi = MidiInput::new();
         match Engine::new(self.patch, f64::from(config.sample_rate)) {
             Ok(engine) => {
                 // The latency of the slowest quality and tract at this rate, which every
@@ -140,6 +234,9 @@ impl Plugin for Fulcrum {
     }
 
     fn reset(&mut self) {
+        // Every channel's bend, pressure and brightness back at rest, and the zones at
+        // the parameter's.
+        self.midi = MidiInput::new();
         if let Some(engine) = &mut self.engine {
             engine.handle(Event::AllSoundOff);
         }
@@ -156,9 +253,13 @@ impl Plugin for Fulcrum {
         let Some((first, rest)) = channels.split_first_mut() else {
             return ProcessStatus::Normal;
         };
+        let (mut second, rest) = match rest.split_first_mut() {
+            Some((second, rest)) => (Some(second), rest),
+            None => (None, rest),
+        };
         let Some(mut engine) = self.engine.take() else {
             first.fill(0.0);
-            rest.iter_mut().for_each(|c| c.fill(0.0));
+            second.into_iter().chain(rest).for_each(|c| c.fill(0.0));
             return ProcessStatus::Normal;
         };
 
@@ -166,9 +267,13 @@ impl Plugin for Fulcrum {
         // the block at each): apply them before the notes at the block's first sample.
         let patch = self.params.patch();
         if patch != self.patch {
+            if patch.voices != self.patch.voices {
+                context.set_current_voice_capacity(patch.voices as u32);
+            }
             self.patch = patch;
             engine.set_patch(&patch);
         }
+        self.midi.set_mpe(patch.mpe);
         // Keys from the editor's keyboard sound at the block's start.
         while let Some(key) = self.keys.pop() {
             engine.handle(match key {
@@ -185,27 +290,29 @@ impl Plugin for Fulcrum {
                 if event.timing() as usize > pos {
                     break;
                 }
-                if let Some(e) = engine_event(&event) {
-                    engine.handle(e);
-                }
+                handle_event(&mut engine, &mut self.midi, &self.params, &event);
                 next = context.next_event();
             }
             let until = next.map_or(samples, |e| (e.timing() as usize).min(samples));
             let end = until.max(pos + 1);
-            if observe {
-                engine.process_observed(&mut first[pos..end], &mut self.scope);
-            } else {
-                engine.process(&mut first[pos..end]);
+            let left = &mut first[pos..end];
+            match (second.as_deref_mut(), observe) {
+                (Some(r), true) => {
+                    engine.process_stereo_observed(left, &mut r[pos..end], &mut self.scope);
+                }
+                (Some(r), false) => engine.process_stereo(left, &mut r[pos..end]),
+                (None, true) => engine.process_observed(left, &mut self.scope),
+                (None, false) => engine.process(left),
             }
+            report_ended(&mut engine, context, (end - 1) as u32);
             pos = end;
         }
         // Events past the block's end (none should be) take effect now.
         while let Some(event) = next {
-            if let Some(e) = engine_event(&event) {
-                engine.handle(e);
-            }
+            handle_event(&mut engine, &mut self.midi, &self.params, &event);
             next = context.next_event();
         }
+        // Channels past the second (none in the layouts offered) carry the first.
         for channel in rest.iter_mut() {
             channel.copy_from_slice(first);
         }
@@ -229,6 +336,12 @@ impl ClapPlugin for Fulcrum {
         ClapFeature::Stereo,
         ClapFeature::Mono,
     ];
+    /// Every voice may be modulated on its own; a note on a key and channel that sounds
+    /// takes that note's voice, so notes never overlap.
+    const CLAP_POLY_MODULATION_CONFIG: Option<PolyModulationConfig> = Some(PolyModulationConfig {
+        max_voice_capacity: MAX_VOICES as u32,
+        supports_overlapping_voices: false,
+    });
 }
 
 impl Vst3Plugin for Fulcrum {

@@ -30,8 +30,10 @@ pub enum Slot {
 }
 
 impl Slot {
-    /// The row's parameter for hosts.
-    fn new(info: &'static ParamInfo) -> Self {
+    /// The row's parameter for hosts; a row marked `per_note` may be modulated per voice
+    /// (CLAP polyphonic modulation), with [`poly_modulation_id`] as its id.
+    fn new(param: Param) -> Self {
+        let info = param.info();
         let d = info.display;
         match info.kind {
             Kind::Float { scale } => {
@@ -43,7 +45,10 @@ impl Slot {
                         FloatRange::Skewed { min, max, factor: FloatRange::skew_factor(e as f32) }
                     }
                 };
-                let p = FloatParam::new(info.name, (info.default * f) as f32, range);
+                let mut p = FloatParam::new(info.name, (info.default * f) as f32, range);
+                if info.per_note {
+                    p = p.with_poly_modulation_id(poly_modulation_id(param));
+                }
                 Self::Float(if d.percent {
                     p.with_unit("%")
                         .with_value_to_string(formatters::v2s_f32_percentage(d.digits))
@@ -106,6 +111,11 @@ impl Slot {
     }
 }
 
+/// The id of a row's polyphonic modulation: its index in the table.
+pub fn poly_modulation_id(param: Param) -> u32 {
+    Param::ALL.iter().position(|p| *p == param).unwrap_or(0) as u32
+}
+
 /// The value a row's host parameter shows for `value` in the row's units (what a
 /// state stores; an index for a choice, 0 or 1 for a toggle).
 pub fn shown(info: &ParamInfo, value: f64) -> f64 {
@@ -123,11 +133,8 @@ pub struct FulcrumParams {
 
 impl Default for FulcrumParams {
     fn default() -> Self {
-        let slots = Param::ALL
-            .into_iter()
-            .filter(|p| p.info().host)
-            .map(|p| (p, Slot::new(p.info())))
-            .collect();
+        let slots =
+            Param::ALL.into_iter().filter(|p| p.info().host).map(|p| (p, Slot::new(p))).collect();
         Self { slots }
     }
 }
@@ -155,6 +162,27 @@ impl FulcrumParams {
     /// The host parameters with their rows, in table order.
     pub fn slots(&self) -> impl Iterator<Item = (Param, &Slot)> {
         self.slots.iter().map(|(p, s)| (*p, s))
+    }
+
+    /// The offset, in the row's units, of a polyphonic modulation by `normalized_offset`
+    /// of the parameter with `poly_modulation_id`, from its value now; `None` for an id
+    /// that is no per-note row's. Never allocates.
+    pub fn poly_offset(
+        &self,
+        poly_modulation_id: u32,
+        normalized_offset: f32,
+    ) -> Option<(Param, f64)> {
+        let param = *Param::ALL.get(poly_modulation_id as usize)?;
+        let info = param.info();
+        if !info.per_note {
+            return None;
+        }
+        let (_, slot) = self.slots.iter().find(|(p, _)| *p == param)?;
+        let Slot::Float(p) = slot else { return None };
+        let now = p.unmodulated_normalized_value();
+        let moved = p.preview_plain((now + normalized_offset).clamp(0.0, 1.0));
+        let offset = f64::from(moved - p.unmodulated_plain_value()) / info.display.factor;
+        Some((param, offset))
     }
 
     /// The patch the parameters set: every host row from its parameter, the others at

@@ -227,3 +227,64 @@ def test_state_round_trips_and_bad_state_does_not_crash():
             print(f"refused: {e}")
     refresh()
     assert rms(render(plugin, note(57, 0.0, 0.3), 0.5)) > 1e-3
+
+
+def level_db(x):
+    return 20.0 * np.log10(rms(x))
+
+
+def bend(channel, raw):
+    """A pitch bend on 0-based `channel`, raw 0–16383 (8192 is none)."""
+    return bytes([0xE0 | channel, raw & 0x7F, raw >> 7])
+
+
+def test_mpe_member_channels_bend_and_press_their_own_notes():
+    """MPE as MIDI through the VST3: an MPE configuration message (RPN 6 on channel 1,
+    15 member channels) switches it on; notes on channels 2 and 3 with their own bends
+    (±48 semitones) and pressures sound at their own pitches and levels, and a bend of
+    the master channel moves both. The voices add up, so a note's part in the chord is
+    the chord minus the other note rendered alone."""
+    plugin = load()
+    for name in ["Vibrato depth", "Jitter", "Shimmer", "Breathiness"]:
+        param(name).raw_value = 0.0
+    render(plugin, [], 0.1)  # the engine at rest with these settings
+    mcm = [(bytes([0xB0, 101, 0]), 0.0), (bytes([0xB0, 100, 6]), 0.0), (bytes([0xB0, 6, 15]), 0.0)]
+    keys, bends, start = [45, 52], [8192 + 256, 8192 - 128], 0.05
+
+    def run(which, pressed=True, master=None):
+        messages = list(mcm)
+        if master is not None:
+            messages.append((bend(0, master), start))
+        for i in which:
+            ch = 1 + i
+            messages.append((bend(ch, bends[i]), start))
+            if i == 1:
+                messages.append((bytes([0xD0 | ch, 100 if pressed else 0]), start))
+            messages.append((bytes([0x90 | ch, keys[i], 127]), start))
+        out = render(plugin, messages, 1.0)
+        return out[int(0.5 * FS):]
+
+    def plain(i):
+        out = render(plugin, [(bytes([0x90, keys[i], 127]), start)], 1.0)
+        return out[int(0.5 * FS):]
+
+    a0, b0 = plain(0), plain(1)
+    a, b, chord = run([0]), run([1]), run([0, 1])
+    expected = [(raw - 8192) / 8192 * 48 * 100 for raw in bends]
+    for name, x, x0, want in [("A", chord - b, a0, expected[0]), ("B", chord - a, b0, expected[1])]:
+        moved = cents(pitch_hz(x), pitch_hz(x0))
+        print(f"MPE note {name}: {moved:.3f} cents, expected {want:.3f}")
+        assert abs(moved - want) <= 2.0
+    la, lb = level_db(chord - b) - level_db(a), level_db(chord - a) - level_db(b)
+    pressed = level_db(b) - level_db(run([1], pressed=False))
+    print(f"levels in the chord: A {la:+.4f} dB, B {lb:+.4f} dB; B's pressure {pressed:+.2f} dB")
+    assert abs(la) < 0.1 and abs(lb) < 0.1
+    assert pressed > 1.0
+
+    up = 16383
+    master = (up - 8192) / 8192 * 2 * 100
+    am, bm, chord = run([0], master=up), run([1], master=up), run([0, 1], master=up)
+    for name, x, x0, want in [("A", chord - bm, a0, expected[0]), ("B", chord - am, b0, expected[1])]:
+        moved = cents(pitch_hz(x), pitch_hz(x0))
+        print(f"MPE note {name} with the master bend: {moved:.3f} cents, expected {want + master:.3f}")
+        assert abs(moved - want - master) <= 2.0

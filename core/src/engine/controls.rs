@@ -13,6 +13,8 @@ use crate::glottis::{GlottisParams, ParamId};
 use crate::params::Param;
 use crate::voice::{Patch, VoiceControls, phonation_threshold_pa};
 
+use super::expression::Shared;
+
 /// Samples per control period: 0.67 ms at 48 kHz, well inside the 10 ms glides.
 pub const CONTROL_PERIOD: usize = 32;
 
@@ -113,6 +115,18 @@ impl Controls {
     /// The vowel morph as it stands at the end of the period.
     pub(super) const fn morph(&self) -> f64 {
         self.morph.end()
+    }
+
+    /// Where the rows a note may offset stand at the end of the period.
+    pub(super) const fn shared(&self) -> Shared {
+        Shared {
+            glottis: self.glottis_end,
+            morph: self.morph.end(),
+            tract_length_cm: self.tract_length_cm.end(),
+            breathiness: self.breathiness.end(),
+            vibrato_depth_cents: self.vibrato_depth_cents.end(),
+            gain_db: self.gain_db.end(),
+        }
     }
 
     /// Starts a period towards `patch` and the wheels' positions.

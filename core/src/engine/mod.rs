@@ -1,5 +1,6 @@
 //! The engine the plugin, the standalone and the offline renderer all run: voices
-//! allocated once, note events, live controls at control rate, one mono output.
+//! allocated once, note events, live controls at control rate, per-note expression, a
+//! mono or a stereo output.
 //!
 //! Every call but [`Engine::new`] is allocation-free, lock-free and cannot panic, so the
 //! whole engine may run in an audio callback. Events take effect between two samples: a
@@ -8,14 +9,19 @@
 //! (`controls`), so the output does not depend on where a host splits its blocks.
 //!
 //! The parts: `notes` keeps the keys held and picks voices, `controls` smooths the
-//! live controls, and this module schedules events and renders.
+//! live controls, [`expression`] each voice's own offsets and expressions, [`midi`]
+//! reads MIDI 1 (with MPE) into events, and this module schedules events and renders.
 
 mod controls;
 mod event;
+pub mod expression;
+pub mod midi;
 mod notes;
 
 pub use controls::{CONTROL_PERIOD, MOD_WHEEL_DEPTH_CENTS};
 pub use event::Event;
+pub use expression::{Ended, Expression, NoteRef, NoteTag};
+pub use midi::MidiInput;
 
 use crate::monitor::{Observer, ScopeFrame};
 use crate::voice::{
@@ -23,6 +29,7 @@ use crate::voice::{
     VoiceError, VoiceMode,
 };
 use controls::{Controls, Period};
+use expression::NoteExpr;
 use notes::{Keys, pick_voice};
 
 /// Seed of the first voice's noise; voice i has `VOICE_SEED + i`, so every render of the
@@ -40,10 +47,76 @@ pub struct Engine {
     bend: f64,
     mod_wheel: f64,
     sustain: bool,
+    /// Every note's pressure (channel pressure), 0–1.
+    pressure: f64,
+    /// Each voice's note and its own expression, by voice index.
+    notes: Vec<NoteExpr>,
+    /// Notes that ended and were not taken yet.
+    ended: EndedQueue,
     age: u64,
     /// Samples rendered since the engine was built: control periods start where it is a
     /// multiple of [`CONTROL_PERIOD`].
     sample_index: u64,
+}
+
+/// Ended notes kept until they are taken: one per voice and as many again (a host that
+/// never takes them loses the oldest).
+#[derive(Clone, Debug)]
+struct EndedQueue {
+    items: [Ended; 2 * MAX_VOICES],
+    head: usize,
+    len: usize,
+}
+
+impl EndedQueue {
+    const fn new() -> Self {
+        Self {
+            items: [Ended { key: 0, tag: NoteTag { channel: 0, id: None } }; 2 * MAX_VOICES],
+            head: 0,
+            len: 0,
+        }
+    }
+
+    fn push(&mut self, e: Ended) {
+        let n = self.items.len();
+        if self.len == n {
+            self.head = (self.head + 1) % n;
+            self.len -= 1;
+        }
+        self.items[(self.head + self.len) % n] = e;
+        self.len += 1;
+    }
+
+    fn pop(&mut self) -> Option<Ended> {
+        if self.len == 0 {
+            return None;
+        }
+        let e = self.items[self.head];
+        self.head = (self.head + 1) % self.items.len();
+        self.len -= 1;
+        Some(e)
+    }
+}
+
+/// What a sounding voice does, for a display.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct VoiceView {
+    /// The voice's index.
+    pub index: usize,
+    /// Its key.
+    pub key: u8,
+    /// Its note's pressure, 0–1.
+    pub pressure: f64,
+    /// Its vowel morph, 0 (vowel A) to 1 (vowel B).
+    pub morph: f64,
+    /// Its envelope level, 0–1.
+    pub level: f64,
+}
+
+/// Where [`Engine::render`] writes.
+enum Out<'a> {
+    Mono(&'a mut [f32]),
+    Stereo(&'a mut [f32], &'a mut [f32]),
 }
 
 impl Engine {
@@ -67,6 +140,9 @@ impl Engine {
             bend: 0.0,
             mod_wheel: 0.0,
             sustain: false,
+            pressure: 0.0,
+            notes: (0..MAX_VOICES).map(|_| NoteExpr::new(fs_hz)).collect(),
+            ended: EndedQueue::new(),
             age: 0,
             sample_index: 0,
         })
@@ -109,6 +185,29 @@ impl Engine {
         self.voices.iter().filter(|v| v.stage() != Stage::Idle).count()
     }
 
+    /// The next note that has ended (its voice fell silent, was stolen or was given
+    /// another note), oldest first: what a host is told so that it stops modulating it.
+    pub fn take_ended(&mut self) -> Option<Ended> {
+        self.ended.pop()
+    }
+
+    /// What the voice `index` does, if it sounds a note.
+    pub fn voice_view(&self, index: usize) -> Option<VoiceView> {
+        let v = self.voices.get(index)?;
+        let key = v.key()?;
+        if v.stage() == Stage::Idle {
+            return None;
+        }
+        let note = &self.notes[index];
+        Some(VoiceView {
+            index,
+            key,
+            pressure: note.pressure(),
+            morph: note.morph().unwrap_or_else(|| self.controls.morph()),
+            level: v.level(),
+        })
+    }
+
     /// Replaces the patch: the single place where a patch's values are checked (values
     /// out of range or not finite are replaced by the last good ones). Continuous values
     /// glide; model and tract changes crossfade; a change of voice mode hands the keys
@@ -121,12 +220,12 @@ impl Engine {
         }
         let vowels_changed = (old.vowel_a, old.vowel_b) != (self.patch.vowel_a, self.patch.vowel_b);
         let morph = self.controls.morph();
-        for v in &mut self.voices {
+        for (v, note) in self.voices.iter_mut().zip(&self.notes) {
             v.apply(&self.patch);
             if vowels_changed {
                 // The tracts glide to the new vowels (the morph position glides in the
                 // control periods).
-                v.set_morph(self.patch.vowel_a, self.patch.vowel_b, morph);
+                v.set_morph(self.patch.vowel_a, self.patch.vowel_b, note.morph().unwrap_or(morph));
             }
         }
         if self.patch.mode != old.mode {
@@ -152,6 +251,7 @@ impl Engine {
             if let Some(held) = self.keys.newest() {
                 self.age += 1;
                 let patch = self.patch;
+                self.begin_note(0, held.key, held.tag);
                 self.voices[0].note_on(held.key, held.velocity, &patch, self.age, true);
             } else {
                 self.voices[0].note_off();
@@ -170,9 +270,31 @@ impl Engine {
     pub fn handle(&mut self, event: Event) {
         match event {
             Event::NoteOn { key, velocity } if velocity > 0.0 => {
-                self.note_on(key & 0x7F, velocity.min(1.0));
+                self.note_on(key & 0x7F, velocity.min(1.0), NoteTag::default());
             }
-            Event::NoteOn { key, .. } | Event::NoteOff { key } => self.note_off(key & 0x7F),
+            Event::TaggedNoteOn { key, velocity, tag } if velocity > 0.0 => {
+                self.note_on(key & 0x7F, velocity.min(1.0), tag);
+            }
+            Event::NoteOn { key, .. } | Event::NoteOff { key } => self.note_off(key & 0x7F, None),
+            Event::TaggedNoteOn { key, tag, .. } | Event::TaggedNoteOff { key, tag } => {
+                self.note_off(key & 0x7F, Some(tag));
+            }
+            Event::NoteModulation { note, param, offset } => {
+                for n in &mut self.notes {
+                    if n.is(note) && !n.set_offset(param, offset) {
+                        return;
+                    }
+                }
+            }
+            Event::NoteExpression { note, expression } => {
+                for n in &mut self.notes {
+                    if n.is(note) {
+                        n.set_expression(expression);
+                    }
+                }
+            }
+            Event::Pressure(p) if p.is_finite() => self.pressure = p.clamp(0.0, 1.0),
+            Event::Pressure(_) => {}
             Event::PitchBend(b) if b.is_finite() => self.bend = b.clamp(-1.0, 1.0),
             Event::ModWheel(m) if m.is_finite() => self.mod_wheel = m.clamp(0.0, 1.0),
             Event::PitchBend(_) | Event::ModWheel(_) => {}
@@ -188,11 +310,18 @@ impl Engine {
             }
             Event::AllSoundOff => {
                 self.keys.clear();
+                for n in &mut self.notes {
+                    if let Some(ended) = n.ended() {
+                        self.ended.push(ended);
+                    }
+                    n.clear();
+                }
                 self.voices.iter_mut().for_each(Voice::kill);
             }
             Event::ResetControllers => {
                 self.bend = 0.0;
                 self.mod_wheel = 0.0;
+                self.pressure = 0.0;
                 self.handle(Event::Sustain(false));
             }
         }
@@ -202,29 +331,54 @@ impl Engine {
         self.patch.mode != VoiceMode::Poly
     }
 
-    fn note_on(&mut self, key: u8, velocity: f64) {
+    /// Voice `index` takes the note `key` with `tag`: the note it had (if it had one)
+    /// has ended.
+    fn begin_note(&mut self, index: usize, key: u8, tag: NoteTag) {
+        let note = &mut self.notes[index];
+        if let Some(ended) = note.ended() {
+            self.ended.push(ended);
+        }
+        note.start(key, tag);
+    }
+
+    fn note_on(&mut self, key: u8, velocity: f64, tag: NoteTag) {
         self.age += 1;
         let legato = self.patch.mode == VoiceMode::Legato && self.keys.newest().is_some();
-        self.keys.press(key, velocity);
+        self.keys.press(key, velocity, tag);
         let patch = self.patch;
         if self.single_voice() {
+            self.begin_note(0, key, tag);
             self.voices[0].note_on(key, velocity, &patch, self.age, legato);
             return;
         }
-        let index = pick_voice(&self.voices[..patch.voices], key);
+        let notes = &self.notes;
+        let index = pick_voice(&self.voices[..patch.voices], key, |i| {
+            notes[i].tag.is_none_or(|t| t.channel == tag.channel)
+        });
+        self.begin_note(index, key, tag);
         self.voices[index].note_on(key, velocity, &patch, self.age, false);
     }
 
-    fn note_off(&mut self, key: u8) {
+    /// Releases `key`: every voice on it, or with `tag` the voices on it with its channel
+    /// (and its id, if it has one).
+    fn note_off(&mut self, key: u8, tag: Option<NoteTag>) {
         self.keys.release(key);
+        let matches = |n: &NoteExpr| match (tag, n.tag) {
+            (None, _) => true,
+            (Some(t), Some(own)) => {
+                own.channel == t.channel && (t.id.is_none() || own.id.is_none() || t.id == own.id)
+            }
+            (Some(_), None) => false,
+        };
         if self.single_voice() {
-            if self.voices[0].key() == Some(key) {
+            if self.voices[0].key() == Some(key) && matches(&self.notes[0]) {
                 if let Some(previous) = self.keys.newest() {
                     // Back to the newest key still held, at its own velocity, gliding in
                     // legato.
                     let patch = self.patch;
                     let glide = patch.mode == VoiceMode::Legato;
                     self.age += 1;
+                    self.begin_note(0, previous.key, previous.tag);
                     self.voices[0].note_on(
                         previous.key,
                         previous.velocity,
@@ -244,8 +398,11 @@ impl Engine {
             self.keys.sustain(key);
             return;
         }
-        for v in self.voices.iter_mut().filter(|v| v.key() == Some(key)) {
-            if matches!(v.stage(), Stage::Attack | Stage::Sustain) {
+        for (v, n) in self.voices.iter_mut().zip(&self.notes) {
+            if v.key() == Some(key)
+                && matches(n)
+                && matches!(v.stage(), Stage::Attack | Stage::Sustain)
+            {
                 v.note_off();
             }
         }
@@ -276,8 +433,36 @@ impl Engine {
     /// state stays in cache for a whole piece, one voice's chain of RK4 stages runs while
     /// another's waits on a division, and a sleeping voice is skipped once per piece
     /// instead of being visited on every sample.
+    ///
+    /// A mono output is every voice at its own level, whatever its pan.
     pub fn process(&mut self, out: &mut [f32]) {
         self.process_observed(out, &mut ());
+    }
+
+    /// [`process`](Self::process) into two channels, each voice at its pan: with every
+    /// pan centred, both channels are the mono output. `left` and `right` have the same
+    /// length (the shorter one's is rendered).
+    pub fn process_stereo(&mut self, left: &mut [f32], right: &mut [f32]) {
+        self.process_stereo_observed(left, right, &mut ());
+    }
+
+    /// [`process_stereo`](Self::process_stereo) with an observer, as
+    /// [`process_observed`](Self::process_observed).
+    pub fn process_stereo_observed<O: Observer>(
+        &mut self,
+        left: &mut [f32],
+        right: &mut [f32],
+        observer: &mut O,
+    ) {
+        let len = left.len().min(right.len());
+        let mut pos = 0;
+        while pos < len {
+            let (offset, n) = self.begin_piece(len - pos);
+            let out = Out::Stereo(&mut left[pos..pos + n], &mut right[pos..pos + n]);
+            self.render(out, offset, observer);
+            self.end_piece(n);
+            pos += n;
+        }
     }
 
     /// [`process`](Self::process), showing `observer` the glottis of the voice in focus
@@ -285,25 +470,66 @@ impl Engine {
     pub fn process_observed<O: Observer>(&mut self, out: &mut [f32], observer: &mut O) {
         let mut pos = 0;
         while pos < out.len() {
-            let offset = (self.sample_index % CONTROL_PERIOD as u64) as usize;
-            if offset == 0 {
-                let period = self.controls.begin(&self.patch, self.bend, self.mod_wheel);
-                self.move_tracts(period);
-            }
-            let n = (CONTROL_PERIOD - offset).min(out.len() - pos);
-            self.render(&mut out[pos..pos + n], offset, observer);
+            let (offset, n) = self.begin_piece(out.len() - pos);
+            self.render(Out::Mono(&mut out[pos..pos + n]), offset, observer);
+            self.end_piece(n);
             pos += n;
-            self.sample_index += n as u64;
         }
     }
 
-    /// Gives every voice the vowel morph and tract length of a period that moves them.
+    /// Starts a piece of at most `left` samples that ends at or before the end of the
+    /// control period, beginning the period if the piece starts it; returns the piece's
+    /// offset into the period and its length.
+    fn begin_piece(&mut self, left: usize) -> (usize, usize) {
+        let offset = (self.sample_index % CONTROL_PERIOD as u64) as usize;
+        if offset == 0 {
+            let period = self.controls.begin(&self.patch, self.bend, self.mod_wheel);
+            self.move_tracts(period);
+            self.begin_notes();
+        }
+        (offset, (CONTROL_PERIOD - offset).min(left))
+    }
+
+    /// After a piece of `n` samples: the notes whose voices fell asleep have ended.
+    fn end_piece(&mut self, n: usize) {
+        self.sample_index += n as u64;
+        for (v, note) in self.voices.iter().zip(&mut self.notes) {
+            if let Some(ended) = note.ended()
+                && v.is_asleep()
+            {
+                self.ended.push(ended);
+                note.clear();
+            }
+        }
+    }
+
+    /// Starts the period of each voice's own expression, and gives the voices that have
+    /// their own vowel morph or tract length the period's.
+    fn begin_notes(&mut self) {
+        let shared = self.controls.shared();
+        let (a, b) = (self.patch.vowel_a, self.patch.vowel_b);
+        for (v, note) in self.voices.iter_mut().zip(&mut self.notes) {
+            if note.tag.is_none() && !note.active {
+                continue;
+            }
+            let moves = note.begin(&shared, self.pressure);
+            if let Some(morph) = moves.morph {
+                v.set_morph(a, b, morph);
+            }
+            if let Some(length) = moves.length_cm {
+                v.set_tract_length_cm(length);
+            }
+        }
+    }
+
+    /// Gives every voice without a morph and length of its own the vowel morph and tract
+    /// length of a period that moves them.
     fn move_tracts(&mut self, period: Period) {
         if !period.moves_tract() {
             return;
         }
         let p = &self.patch;
-        for v in &mut self.voices {
+        for (v, _) in self.voices.iter_mut().zip(&self.notes).filter(|(_, n)| !n.active) {
             if let Some(morph) = period.morph {
                 v.set_morph(p.vowel_a, p.vowel_b, morph);
             }
@@ -314,8 +540,11 @@ impl Engine {
     }
 
     /// Renders `out`, the samples `offset` onwards of the current control period.
-    fn render<O: Observer>(&mut self, out: &mut [f32], offset: usize, observer: &mut O) {
-        let n = out.len();
+    fn render<O: Observer>(&mut self, out: Out<'_>, offset: usize, observer: &mut O) {
+        let n = match &out {
+            Out::Mono(o) => o.len(),
+            Out::Stereo(l, _) => l.len(),
+        };
         let mut controls = [(SILENT_CONTROLS, 1.0); CONTROL_PERIOD];
         for (i, c) in controls[..n].iter_mut().enumerate() {
             let fraction = (offset + i + 1) as f64 / CONTROL_PERIOD as f64;
@@ -325,7 +554,8 @@ impl Engine {
         let mut frames = [ScopeFrame::default(); CONTROL_PERIOD];
         let p = &self.patch;
         let focus = if O::ACTIVE { self.focus() } else { None };
-        let mut out_pa = [0.0; CONTROL_PERIOD];
+        // Each voice at its own level (mono), and into the left and right channels.
+        let mut out_pa = [[0.0; CONTROL_PERIOD]; 3];
         // A sleeping voice stays asleep until an event, and events come between calls.
         let mut awake: [Option<(usize, &mut Voice)>; MAX_VOICES] = [const { None }; _];
         let mut n_awake = 0;
@@ -333,17 +563,42 @@ impl Engine {
             awake[n_awake] = Some((i, v));
             n_awake += 1;
         }
+        let notes = &self.notes;
         for lanes in awake[..n_awake].chunks_mut(LANES) {
-            for (((c, _), o), f) in controls.iter().zip(&mut out_pa).zip(&mut frames) {
-                tick_lanes(lanes, p, c, o, |i, v| {
+            for (s, ((c, _), f)) in controls.iter().zip(&mut frames).enumerate() {
+                let fraction = (offset + s + 1) as f64 / CONTROL_PERIOD as f64;
+                let ys = tick_lanes(lanes, p, c, notes, fraction, |i, v| {
                     if focus == Some(i) {
                         *f = ScopeFrame::of(&v.glottal_state(), v.key().unwrap_or(0));
                     }
                 });
+                for (lane, y) in lanes.iter().zip(ys) {
+                    let Some((i, _)) = lane else { continue };
+                    let note = &notes[*i];
+                    if note.active {
+                        let (g, l, r) = note.gains(fraction);
+                        out_pa[0][s] += g * y;
+                        out_pa[1][s] += g * l * y;
+                        out_pa[2][s] += g * r * y;
+                    } else {
+                        out_pa[0][s] += y;
+                        out_pa[1][s] += y;
+                        out_pa[2][s] += y;
+                    }
+                }
             }
         }
-        for ((o, (_, gain)), y) in out.iter_mut().zip(controls).zip(out_pa) {
-            *o = output_sample(*gain, y) as f32;
+        let write = |out: &mut [f32], y: &[f64; CONTROL_PERIOD]| {
+            for ((o, (_, gain)), y) in out.iter_mut().zip(controls).zip(y) {
+                *o = output_sample(*gain, *y) as f32;
+            }
+        };
+        match out {
+            Out::Mono(o) => write(o, &out_pa[0]),
+            Out::Stereo(l, r) => {
+                write(l, &out_pa[1]);
+                write(r, &out_pa[2]);
+            }
         }
         if focus.is_some() {
             observer.frames(&frames[..n]);
@@ -396,8 +651,10 @@ fn flush_to_silence(x: f64) -> f64 {
 /// Voices whose source steps [`Engine::process`] interleaves.
 const LANES: usize = 4;
 
-/// One sample of up to [`LANES`] voices, each `(index, voice)`, added to `out_pa` in the
-/// order given; `seen` is shown each voice after its sample.
+/// One sample of up to [`LANES`] voices, each `(index, voice)`, returned in the order
+/// given, each voice with its own controls where it has any (`notes`, `fraction` of
+/// the way through the period) and `c` otherwise; `seen` is shown each voice after its
+/// sample.
 ///
 /// Each voice's sample is what [`Voice::tick`] computes, in the same order, so the output
 /// is the same bit for bit; only the voices' oversampled source steps are interleaved, step
@@ -408,13 +665,19 @@ fn tick_lanes(
     lanes: &mut [Option<(usize, &mut Voice)>],
     p: &Patch,
     c: &VoiceControls,
-    out_pa: &mut f64,
+    notes: &[NoteExpr],
+    fraction: f64,
     mut seen: impl FnMut(usize, &Voice),
-) {
+) -> [f64; LANES] {
     let mut begun = [Begun::Done(0.0); LANES];
     for (lane, b) in lanes.iter_mut().zip(&mut begun) {
-        if let Some((_, v)) = lane {
-            *b = v.begin_tick(p, c);
+        if let Some((i, v)) = lane {
+            let note = &notes[*i];
+            *b = if note.active {
+                v.begin_tick(p, &note.controls(c, fraction))
+            } else {
+                v.begin_tick(p, c)
+            };
         }
     }
     // Each voice takes its own number of steps (a sample whose fold ran away has none
@@ -427,10 +690,12 @@ fn tick_lanes(
             }
         }
     }
-    for (lane, b) in lanes.iter_mut().zip(&mut begun) {
+    let mut out = [0.0; LANES];
+    for ((lane, b), o) in lanes.iter_mut().zip(&mut begun).zip(&mut out) {
         if let Some((i, v)) = lane {
-            *out_pa += v.end_tick(b);
+            *o = v.end_tick(b);
             seen(*i, v);
         }
     }
+    out
 }

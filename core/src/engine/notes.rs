@@ -1,5 +1,6 @@
 //! The keys held down and the choice of a voice for a new note.
 
+use super::expression::NoteTag;
 use crate::voice::{Stage, Voice};
 
 /// Keys remembered for mono and legato (last-note priority).
@@ -12,6 +13,8 @@ pub(super) struct Held {
     pub key: u8,
     /// 0–1.
     pub velocity: f64,
+    /// Its channel and id.
+    pub tag: NoteTag,
 }
 
 /// The keys held down, oldest first, in every voice mode (a change of mode needs them),
@@ -26,18 +29,23 @@ pub(super) struct Keys {
 
 impl Keys {
     pub(super) const fn new() -> Self {
-        Self { held: [Held { key: 0, velocity: 0.0 }; NOTE_STACK], len: 0, sustained: [false; 128] }
+        Self {
+            held: [Held { key: 0, velocity: 0.0, tag: NoteTag { channel: 0, id: None } };
+                NOTE_STACK],
+            len: 0,
+            sustained: [false; 128],
+        }
     }
 
     /// `key` goes down (again): it becomes the newest; the oldest falls off a full stack.
-    pub(super) fn press(&mut self, key: u8, velocity: f64) {
+    pub(super) fn press(&mut self, key: u8, velocity: f64, tag: NoteTag) {
         self.release(key);
         self.sustained[usize::from(key)] = false;
         if self.len == NOTE_STACK {
             self.held.copy_within(1.., 0);
             self.len -= 1;
         }
-        self.held[self.len] = Held { key, velocity };
+        self.held[self.len] = Held { key, velocity, tag };
         self.len += 1;
     }
 
@@ -76,11 +84,16 @@ impl Keys {
     }
 }
 
-/// The voice among `playable` for a new note on `key`: the one already on this key, else
-/// a free one, else the quietest releasing one, else the oldest.
-pub(super) fn pick_voice(playable: &[Voice], key: u8) -> usize {
+/// The voice among `playable` for a new note on `key`: the one already on this key
+/// (for which `same` holds: the same channel), else a free one, else the quietest
+/// releasing one, else the oldest.
+pub(super) fn pick_voice(playable: &[Voice], key: u8, same: impl Fn(usize) -> bool) -> usize {
     let first = |pred: &dyn Fn(&Voice) -> bool| playable.iter().position(pred);
-    if let Some(i) = first(&|v| v.key() == Some(key) && v.stage() != Stage::Idle) {
+    if let Some(i) = playable
+        .iter()
+        .enumerate()
+        .position(|(i, v)| v.key() == Some(key) && v.stage() != Stage::Idle && same(i))
+    {
         return i;
     }
     if let Some(i) = first(&|v| v.stage() == Stage::Idle) {
@@ -104,15 +117,16 @@ mod tests {
     #[test]
     fn keys_keep_their_order_and_velocity() {
         let mut k = Keys::new();
-        k.press(60, 0.3);
-        k.press(64, 1.0);
-        k.press(60, 0.5);
-        assert_eq!(k.newest(), Some(Held { key: 60, velocity: 0.5 }));
+        let tag = NoteTag::default();
+        k.press(60, 0.3, tag);
+        k.press(64, 1.0, tag);
+        k.press(60, 0.5, tag);
+        assert_eq!(k.newest(), Some(Held { key: 60, velocity: 0.5, tag }));
         k.release(60);
-        assert_eq!(k.newest(), Some(Held { key: 64, velocity: 1.0 }));
+        assert_eq!(k.newest(), Some(Held { key: 64, velocity: 1.0, tag }));
         assert!(!k.is_held(60));
         for key in 0..40 {
-            k.press(key, 0.1);
+            k.press(key, 0.1, tag);
         }
         assert_eq!(k.newest().unwrap().key, 39);
         assert!(k.is_held(24) && !k.is_held(23));

@@ -348,6 +348,7 @@ mod tests {
             gain_db: -6.02,
             voice: crate::voice_type::VoiceType::new(0.75).unwrap(),
             shapes: crate::tract::ShapeSet::Tuned,
+            mpe: true,
         }
     }
 

@@ -423,4 +423,11 @@ table! {
         help: "Level of the output.",
         get: |p| p.gain_db, set: |p, v| p.gain_db = v,
     }
+    Mpe {
+        id: "mpe", key: "mpe", name: "MPE", group: Group::Voices, unit: "",
+        min: 0.0, max: 1.0, default: 0.0, kind: Kind::Toggle, display: plain("", 0),
+        smoothing_s: 0.0, per_note: false, host: true, since: V0_2,
+        help: "MIDI read as MPE (RP-053): each note on a member channel of its own, its bend (±48 semitones until RPN 0 sets a range), pressure and controller 74 its own; an MPE configuration message (RPN 6) also switches it on.",
+        get: |p| f64::from(u8::from(p.mpe)), set: |p, v| p.mpe = v != 0.0,
+    }
 }

@@ -78,6 +78,8 @@ pub struct Patch {
     /// The tube's shapes: tuned to the voice's targets, or the MRI shapes as measured.
     /// Read when the engine is built.
     pub shapes: ShapeSet,
+    /// MIDI is read as MPE (see [`MidiInput`](crate::engine::MidiInput)).
+    pub mpe: bool,
 }
 
 /// Most voices an engine plays at once.
@@ -123,6 +125,7 @@ impl Patch {
             gain_db: 0.0,
             voice: VoiceType::MAN,
             shapes: ShapeSet::Mri,
+            mpe: false,
         }
     }
 

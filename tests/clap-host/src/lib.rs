@@ -15,7 +15,12 @@ use clack_extensions::latency::{HostLatency, HostLatencyImpl, PluginLatency};
 use clack_extensions::params::{ParamInfoBuffer, PluginParams};
 use clack_extensions::state::PluginState;
 use clack_host::events::Match;
-use clack_host::events::event_types::{MidiEvent, NoteOffEvent, NoteOnEvent, ParamValueEvent};
+use clack_host::events::event_types::{
+    MidiEvent, NoteExpressionEvent, NoteOffEvent, NoteOnEvent, ParamModEvent, ParamValueEvent,
+};
+use clack_host::events::spaces::CoreEventSpace;
+
+pub use clack_host::events::event_types::NoteExpressionType;
 use clack_host::prelude::*;
 use clack_host::utils::Cookie;
 
@@ -123,6 +128,9 @@ pub struct Param {
     pub automatable: bool,
     /// Whether it is hidden from the user.
     pub hidden: bool,
+    /// Whether the host may modulate it per note id (CLAP's
+    /// `CLAP_PARAM_IS_MODULATABLE_PER_NOTE_ID`).
+    pub per_note: bool,
 }
 
 /// One thing that happens during a render, at a frame.
@@ -139,6 +147,73 @@ pub enum Ev {
     SetWithCookie(u32, f64),
     /// A raw MIDI 1 message.
     Midi([u8; 3]),
+    /// A note with a channel and a note id goes down.
+    NoteOn {
+        /// MIDI key.
+        key: u8,
+        /// Channel, 0-based.
+        channel: u16,
+        /// The note id.
+        id: u32,
+        /// 0–1.
+        velocity: f64,
+    },
+    /// A note with a channel and a note id comes up.
+    NoteOff {
+        /// MIDI key.
+        key: u8,
+        /// Channel, 0-based.
+        channel: u16,
+        /// The note id.
+        id: u32,
+    },
+    /// A note expression of the note with this key, channel and id.
+    Expression {
+        /// MIDI key.
+        key: u8,
+        /// Channel, 0-based.
+        channel: u16,
+        /// The note id.
+        id: u32,
+        /// Which expression.
+        kind: NoteExpressionType,
+        /// Its value, in CLAP's units.
+        value: f64,
+    },
+    /// A modulation of a parameter by `amount` (in its CLAP values): of the note with the
+    /// id if there is one, else of the parameter as a whole.
+    Mod {
+        /// CLAP parameter ID.
+        param: u32,
+        /// The note id, or `None` for every note.
+        id: Option<(u8, u16, u32)>,
+        /// The amount.
+        amount: f64,
+    },
+}
+
+/// A note-end event the plugin sent: frame, note id, key, channel (-1 for none).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct NoteEnd {
+    /// Frame from the start of the render.
+    pub frame: usize,
+    /// The note id.
+    pub id: i64,
+    /// The key.
+    pub key: i64,
+    /// The channel.
+    pub channel: i64,
+}
+
+/// A stereo render and the note-end events the plugin sent during it.
+#[derive(Clone, Debug, Default)]
+pub struct Render {
+    /// The left channel.
+    pub left: Vec<f32>,
+    /// The right channel.
+    pub right: Vec<f32>,
+    /// Note-end events, in order.
+    pub ended: Vec<NoteEnd>,
 }
 
 /// Loads the bundle once per process and keeps it loaded until the process exits.
@@ -284,6 +359,7 @@ impl Plugin {
                     stepped: info.flags.contains(F::IS_STEPPED),
                     automatable: info.flags.contains(F::IS_AUTOMATABLE),
                     hidden: info.flags.contains(F::IS_HIDDEN),
+                    per_note: info.flags.contains(F::IS_MODULATABLE_PER_NOTE_ID),
                 })
             })
             .collect()
@@ -340,6 +416,29 @@ impl Plugin {
         frames: usize,
         events: &[(usize, Ev)],
     ) -> Result<Vec<f32>, AnyError> {
+        let r = self.render_stereo_at(sample_rate_hz, frames, events)?;
+        if r.left != r.right {
+            return Err("the two channels differ".into());
+        }
+        Ok(r.left)
+    }
+
+    /// Renders both channels at [`FS_HZ`], keeping the note-end events the plugin sends.
+    pub fn render_stereo(
+        &mut self,
+        frames: usize,
+        events: &[(usize, Ev)],
+    ) -> Result<Render, AnyError> {
+        self.render_stereo_at(FS_HZ, frames, events)
+    }
+
+    /// [`render_stereo`](Self::render_stereo) at `sample_rate_hz`.
+    pub fn render_stereo_at(
+        &mut self,
+        sample_rate_hz: f64,
+        frames: usize,
+        events: &[(usize, Ev)],
+    ) -> Result<Render, AnyError> {
         let config = PluginAudioConfiguration {
             sample_rate: sample_rate_hz,
             min_frames_count: 1,
@@ -357,7 +456,7 @@ impl Plugin {
         let (processor, out) = std::thread::scope(|s| {
             s.spawn(move || -> Result<_, String> {
                 let mut processor = processor.start_processing().map_err(|e| e.to_string())?;
-                let mut out = Vec::with_capacity(frames);
+                let mut out = Render::default();
                 let mut left = vec![0.0f32; BLOCK];
                 let mut right = vec![0.0f32; BLOCK];
                 let mut output_ports = AudioPorts::with_capacity(2, 1);
@@ -390,6 +489,32 @@ impl Plugin {
                                 in_events.push(&unsafe { event.with_cookie(cookie) });
                             }
                             Ev::Midi(data) => in_events.push(&MidiEvent::new(t, 0, data)),
+                            Ev::NoteOn { key, channel, id, velocity } => {
+                                let pckn = Pckn::new(0u16, channel, u16::from(key), id);
+                                in_events.push(&NoteOnEvent::new(t, pckn, velocity));
+                            }
+                            Ev::NoteOff { key, channel, id } => {
+                                let pckn = Pckn::new(0u16, channel, u16::from(key), id);
+                                in_events.push(&NoteOffEvent::new(t, pckn, 0.0));
+                            }
+                            Ev::Expression { key, channel, id, kind, value } => {
+                                let pckn = Pckn::new(0u16, channel, u16::from(key), id);
+                                in_events.push(&NoteExpressionEvent::new(t, pckn, kind, value));
+                            }
+                            Ev::Mod { param, id, amount } => {
+                                let pckn = match id {
+                                    Some((key, channel, id)) => {
+                                        Pckn::new(0u16, channel, u16::from(key), id)
+                                    }
+                                    None => Pckn::match_all(),
+                                };
+                                in_events.push(&ParamModEvent::new(
+                                    t,
+                                    ClapId::new(param),
+                                    pckn,
+                                    amount,
+                                ));
+                            }
                         }
                         next += 1;
                     }
@@ -410,10 +535,20 @@ impl Plugin {
                             None,
                         )
                         .map_err(|e| e.to_string())?;
-                    if left[..n] != right[..n] {
-                        return Err("the two channels differ".into());
+                    for e in out_events.iter() {
+                        if let Some(CoreEventSpace::NoteEnd(end)) = e.as_core_event() {
+                            let raw = |m: Match<u16>| m.into_specific().map_or(-1, i64::from);
+                            let pckn = end.pckn();
+                            out.ended.push(NoteEnd {
+                                frame: start + e.header().time() as usize,
+                                id: pckn.note_id.into_specific().map_or(-1, i64::from),
+                                key: raw(pckn.key),
+                                channel: raw(pckn.channel),
+                            });
+                        }
                     }
-                    out.extend_from_slice(&left[..n]);
+                    out.left.extend_from_slice(&left[..n]);
+                    out.right.extend_from_slice(&right[..n]);
                     start += n;
                 }
                 Ok((processor.stop_processing(), out))
