@@ -1,6 +1,7 @@
 //! `fulcrum demo`: the main job on its built-in default. Sings the demo phrase
-//! (`assets/demo/phrase.mid`, embedded) with the instrument's voice, renders the paper's
-//! Fig. 3 case through the tube, and plots the paper's figures, into one directory.
+//! (`assets/demo/phrase.mid`, embedded) and the MPE chord (`assets/demo/mpe.mid`) with
+//! the instrument's voice, renders the paper's Fig. 3 case through the tube, and plots
+//! the paper's figures, into one directory.
 
 use std::path::Path;
 
@@ -34,6 +35,12 @@ pub fn run(out: &Path) -> Result<(), String> {
         wav: Some(out.join("phrase.wav")),
     };
     println!("{}", render::render(&phrase)?);
+    let chord = RenderRequest {
+        events: Some(midi::read_events(figures::spectrogram::MPE_CHORD, false)?),
+        wav: Some(out.join("mpe.wav")),
+        ..phrase.clone()
+    };
+    println!("{}", render::render(&chord)?);
 
     // The paper's Fig. 3 case, through the tube as /ɑ/ (the default patch's tract).
     let fig3 = RenderRequest {

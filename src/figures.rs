@@ -1,8 +1,10 @@
 //! The paper's figures: Figs. 3–6 as PNGs and their measures as a Markdown table, from the
 //! cases of [`fulcrum_core::offline::paper`] at the paper's sample rate; and the vowels: the spectra
-//! of the ten vowels sung through both tracts with their formants, and a table of them.
+//! of the ten vowels sung through both tracts with their formants, and a table of them;
+//! and the MPE chord's spectrogram.
 
 pub(crate) mod plot;
+pub(crate) mod spectrogram;
 mod vowels;
 
 use std::fmt;
@@ -103,6 +105,9 @@ pub fn write_figures(out_dir: &Path) -> Result<Vec<PathBuf>, FiguresError> {
     plot::write_png(&path, &vowels.figure()).map_err(|e| output_error(&path, &e))?;
     written.push(path);
     written.push(write_text(out_dir, "vowels.md", &vowels.markdown())?);
+    let path = out_dir.join("mpe.png");
+    spectrogram::write(&path).map_err(|e| output_error(&path, &e))?;
+    written.push(path);
     Ok(written)
 }
 
@@ -409,11 +414,13 @@ mod tests {
                 "fig6.png",
                 "metrics.md",
                 "vowels.png",
-                "vowels.md"
+                "vowels.md",
+                "mpe.png"
             ]
         );
         let pngs = files[..4].iter().map(|p| (p, plot::SIZE_PX));
-        for (png, size) in pngs.chain([(&files[5], vowels::SIZE_PX)]) {
+        let others = [(&files[5], vowels::SIZE_PX), (&files[7], spectrogram::SIZE_PX)];
+        for (png, size) in pngs.chain(others) {
             let bytes = fs::read(png).unwrap();
             assert_eq!(png_size(&bytes), size, "{}", png.display());
             assert!(bytes.len() > 30_000, "{} is only {} bytes", png.display(), bytes.len());

@@ -132,7 +132,11 @@ pub fn render(request: &RenderRequest) -> Result<String, String> {
     let mut outputs =
         Outputs::open(request.trace.as_deref(), request.wav.as_deref(), request.fs_hz)?;
     let (rendered, what) = match &request.events {
-        Some(events) => (render_performance(patch, request.fs_hz, events, &mut outputs)?, "engine"),
+        Some(events) => {
+            let rendered =
+                render_performance(patch, request.fs_hz, events, &mut |x| outputs.audio(x))?;
+            (rendered, "engine")
+        }
         None => (render_bare(patch, &run, n, &mut outputs)?, "bare model"),
     };
     let written = outputs.finish()?;
@@ -163,13 +167,14 @@ fn render_bare(patch: &Patch, run: &Run, n: usize, outputs: &mut Outputs) -> Res
 }
 
 /// The playable engine with `patch`, playing `events`, and running on until the last
-/// release has died away. The engine renders blocks that end at the next event (the
-/// output is the same wherever a block ends).
-fn render_performance(
+/// release has died away, its output handed to `audio` block by block; returns the
+/// samples rendered. The engine renders blocks that end at the next event (the output is
+/// the same wherever a block ends).
+pub fn render_performance(
     patch: &Patch,
     fs: f64,
     events: &[TimedEvent],
-    outputs: &mut Outputs,
+    audio: &mut dyn FnMut(&[f32]) -> Result<(), String>,
 ) -> Result<usize, String> {
     let mut engine = Engine::new(*patch, fs).map_err(|e| e.to_string())?;
     let at = |e: &TimedEvent| (e.time_s * fs).round() as usize;
@@ -198,7 +203,7 @@ fn render_performance(
                 break;
             }
         }
-        outputs.audio(&out[..end])?;
+        audio(&out[..end])?;
         n += end;
         if end < len {
             break;

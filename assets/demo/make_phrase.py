@@ -49,10 +49,15 @@ def main():
     # Modulation wheel: a swell of vibrato over the long A3 and over the chord.
     for beat, value in [(2.0, 0), (2.75, 40), (3.5, 0), (9.0, 0), (11.0, 60), (12.0, 0)]:
         events.append((int(beat * TICKS_PER_BEAT), 2, bytes([0xB0, 1, value])))
-    events.sort(key=lambda e: (e[0], e[1]))
+    write_smf("phrase.mid", events, TEMPO_US_PER_BEAT)
 
+
+def write_smf(name, events, tempo_us_per_beat):
+    """Writes `events` (tick, order, bytes) as a one-track standard MIDI file `name`
+    beside this script, at TICKS_PER_BEAT and the tempo given."""
+    events = sorted(events, key=lambda e: (e[0], e[1]))
     track = bytearray()
-    track += var_len(0) + b"\xff\x51\x03" + TEMPO_US_PER_BEAT.to_bytes(3, "big")
+    track += var_len(0) + b"\xff\x51\x03" + tempo_us_per_beat.to_bytes(3, "big")
     last = 0
     for tick, _, data in events:
         track += var_len(tick - last) + data
@@ -61,7 +66,7 @@ def main():
 
     smf = b"MThd" + struct.pack(">IHHH", 6, 0, 1, TICKS_PER_BEAT)
     smf += b"MTrk" + struct.pack(">I", len(track)) + bytes(track)
-    path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "phrase.mid")
+    path = os.path.join(os.path.dirname(os.path.abspath(__file__)), name)
     with open(path, "wb") as f:
         f.write(smf)
 

@@ -1,0 +1,100 @@
+//! The MPE chord (`assets/demo/mpe.mid`) rendered by the engine, as a spectrogram: each
+//! note of a D minor triad shaped on its own channel, D3 by pressure, A3 by pitch bend,
+//! F3 by brightness (the vowel morph).
+
+use std::path::Path;
+
+use fulcrum::midi;
+use fulcrum_core::offline::analysis::power_spectrum;
+use fulcrum_core::voice::Patch;
+use plotters::prelude::*;
+
+use super::plot::PlotError;
+use crate::atomic::AtomicFile;
+use crate::render::render_performance;
+
+/// The MPE chord, a standard MIDI file written by `assets/demo/make_mpe.py`.
+pub const MPE_CHORD: &[u8] = include_bytes!("../../assets/demo/mpe.mid");
+
+/// Sample rate of the render, Hz.
+const FS_HZ: f64 = 48_000.0;
+/// Analysis frame and hop, samples.
+const FRAME: usize = 4096;
+const HOP: usize = 480;
+/// Frequencies shown, Hz, and the range of levels shown, dB below the loudest.
+const TOP_HZ: f64 = 2500.0;
+const RANGE_DB: f64 = 60.0;
+/// Size of the image, px.
+pub const SIZE_PX: (u32, u32) = (1200, 600);
+
+/// The MPE chord's samples at [`FS_HZ`], without vibrato (so that the bend shows).
+pub fn render_chord() -> Result<Vec<f32>, String> {
+    let events = midi::read_events(MPE_CHORD, false)?;
+    let patch = Patch { vibrato_depth_cents: 0.0, ..Patch::default() };
+    let mut out = Vec::new();
+    render_performance(&patch, FS_HZ, &events, &mut |x| {
+        out.extend_from_slice(x);
+        Ok(())
+    })?;
+    Ok(out)
+}
+
+/// Writes the spectrogram of the MPE chord to `dest` (PNG), atomically.
+pub fn write(dest: &Path) -> Result<(), PlotError> {
+    let x: Vec<f64> = render_chord().map_err(PlotError::Draw)?.into_iter().map(f64::from).collect();
+    let frames: Vec<Vec<f64>> = (0..x.len().saturating_sub(FRAME) / HOP)
+        .map(|i| {
+            let (power, bin_hz) = power_spectrum(&x[i * HOP..i * HOP + FRAME], FS_HZ);
+            power[..(TOP_HZ / bin_hz) as usize]
+                .iter()
+                .map(|p| 10.0 * p.max(1e-30).log10())
+                .collect()
+        })
+        .collect();
+    let loudest = frames.iter().flatten().fold(f64::MIN, |m, v| m.max(*v));
+    let file = AtomicFile::new(dest)?;
+    let staging = file.tmp_path().with_extension("png");
+    {
+        let root = BitMapBackend::new(&staging, SIZE_PX).into_drawing_area();
+        root.fill(&WHITE)?;
+        let duration_s = x.len() as f64 / FS_HZ;
+        let mut chart = ChartBuilder::on(&root)
+            .caption("MPE chord: D3 pressure, A3 bend, F3 brightness", ("sans-serif", 26))
+            .margin(12)
+            .x_label_area_size(46)
+            .y_label_area_size(70)
+            .build_cartesian_2d(0.0..duration_s, 0.0..TOP_HZ)?;
+        chart
+            .configure_mesh()
+            .disable_mesh()
+            .x_desc("time (s)")
+            .y_desc("frequency (Hz)")
+            .label_style(("sans-serif", 16))
+            .draw()?;
+        let bins = frames.first().map_or(1, Vec::len);
+        let (dt, df) = (HOP as f64 / FS_HZ, TOP_HZ / bins as f64);
+        chart.draw_series(frames.iter().enumerate().flat_map(|(i, frame)| {
+            let t = (i * HOP + FRAME / 2) as f64 / FS_HZ;
+            frame.iter().enumerate().map(move |(k, db)| {
+                let shade = ((db - loudest + RANGE_DB) / RANGE_DB).clamp(0.0, 1.0);
+                let f = k as f64 * df;
+                Rectangle::new([(t, f), (t + dt, f + df)], heat(shade).filled())
+            })
+        }))?;
+        root.present()?;
+    }
+    std::fs::rename(&staging, file.tmp_path())?;
+    Ok(file.commit()?)
+}
+
+/// A colour from white (0, silence) through blue to black (1, the loudest).
+fn heat(x: f64) -> RGBColor {
+    let ramp = |a: f64, b: f64, t: f64| (a + (b - a) * t).round() as u8;
+    if x < 0.5 {
+        let t = x / 0.5;
+        RGBColor(ramp(255.0, 0.0, t), ramp(255.0, 114.0, t), ramp(255.0, 178.0, t))
+    } else {
+        let t = (x - 0.5) / 0.5;
+        RGBColor(ramp(0.0, 10.0, t), ramp(114.0, 10.0, t), ramp(178.0, 40.0, t))
+    }
+}
