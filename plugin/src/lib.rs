@@ -318,6 +318,9 @@ impl Plugin for Fulcrum {
         }
         let voices = engine.active_voices();
         self.link.meters.record(first, voices, engine.sample_rate_hz() as f32);
+        if observe {
+            self.link.dots.record(&engine);
+        }
         let sounding = voices > 0;
         self.engine = Some(engine);
         if sounding { ProcessStatus::KeepAlive } else { ProcessStatus::Normal }

@@ -4,6 +4,8 @@
 //! - the scope: [`ScopeFrame`]s of the glottis in focus, through a single-producer,
 //!   single-consumer `ringbuf`; the audio thread drops what does not fit;
 //! - the meters: output peak and voices sounding, as atomics;
+//! - the voice dots: each sounding voice's key, pressure, vowel morph and level, one
+//!   atomic word per voice;
 //! - the on-screen keyboard: key events from the editor to the audio thread, through a
 //!   second SPSC ring; the editor drops a key when the ring is full.
 //!
@@ -15,7 +17,9 @@ use std::sync::atomic::{AtomicU32, Ordering};
 use std::sync::{Arc, Mutex};
 
 use atomic_float::AtomicF32;
+use fulcrum_core::engine::{Engine, VoiceView};
 use fulcrum_core::monitor::{Observer, ScopeFrame};
+use fulcrum_core::voice::MAX_VOICES;
 use ringbuf::traits::{Consumer, Producer, Split};
 use ringbuf::{HeapCons, HeapProd, HeapRb};
 
@@ -54,6 +58,69 @@ impl Meters {
         self.voices.store(voices as u32, Ordering::Relaxed);
         self.sample_rate_hz.store(sample_rate_hz, Ordering::Relaxed);
     }
+}
+
+/// What each voice does, for the editor's dots: one word per voice, written by the audio
+/// thread once per block (a word is read whole, so a dot never mixes two blocks).
+#[derive(Debug)]
+pub struct VoiceDots {
+    words: [AtomicU32; MAX_VOICES],
+}
+
+/// One sounding voice as the editor draws it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct VoiceDot {
+    /// Its key.
+    pub key: u8,
+    /// Its note's pressure, 0–1.
+    pub pressure: f32,
+    /// Its vowel morph, 0–1.
+    pub morph: f32,
+    /// Its envelope level, 0–1.
+    pub level: f32,
+}
+
+/// A word's flag for a voice that sounds.
+const SOUNDING: u32 = 1 << 31;
+
+impl Default for VoiceDots {
+    fn default() -> Self {
+        Self { words: std::array::from_fn(|_| AtomicU32::new(0)) }
+    }
+}
+
+impl VoiceDots {
+    /// Records every voice of `engine`. Never allocates.
+    pub fn record(&self, engine: &Engine) {
+        for (i, word) in self.words.iter().enumerate() {
+            word.store(engine.voice_view(i).map_or(0, pack), Ordering::Relaxed);
+        }
+    }
+
+    /// The sounding voices, as last recorded.
+    pub fn read(&self) -> impl Iterator<Item = VoiceDot> + '_ {
+        self.words.iter().filter_map(|w| unpack(w.load(Ordering::Relaxed)))
+    }
+}
+
+/// `v` as a word: key in bits 0–6, pressure 8–15, morph 16–23, level 24–30.
+fn pack(v: VoiceView) -> u32 {
+    let byte = |x: f64, max: f64| (x.clamp(0.0, 1.0) * max).round() as u32;
+    SOUNDING
+        | u32::from(v.key & 0x7F)
+        | byte(v.pressure, 255.0) << 8
+        | byte(v.morph, 255.0) << 16
+        | byte(v.level, 127.0) << 24
+}
+
+fn unpack(w: u32) -> Option<VoiceDot> {
+    let field = |shift: u32, max: f32| ((w >> shift) & 0xFF) as f32 / max;
+    (w & SOUNDING != 0).then(|| VoiceDot {
+        key: (w & 0x7F) as u8,
+        pressure: field(8, 255.0),
+        morph: field(16, 255.0),
+        level: (((w >> 24) & 0x7F) as f32) / 127.0,
+    })
 }
 
 /// The audio thread's end of the scope: an [`Observer`] that never waits.
@@ -100,6 +167,8 @@ pub struct EditorLink {
     pub keys: Arc<Mutex<HeapProd<KeyEvent>>>,
     /// The meters.
     pub meters: Arc<Meters>,
+    /// The voice dots.
+    pub dots: Arc<VoiceDots>,
 }
 
 impl EditorLink {
@@ -135,6 +204,22 @@ pub fn link() -> (ScopeWriter, KeyReader, EditorLink) {
             scope: Arc::new(Mutex::new(scope_cons)),
             keys: Arc::new(Mutex::new(key_prod)),
             meters: Arc::new(Meters::default()),
+            dots: Arc::new(VoiceDots::default()),
         },
     )
+}
+
+#[cfg(test)]
+mod dot_tests {
+    use super::*;
+
+    #[test]
+    fn a_dot_survives_its_word() {
+        let v = VoiceView { index: 3, key: 61, pressure: 0.5, morph: 0.25, level: 1.0 };
+        let d = unpack(pack(v)).unwrap();
+        assert_eq!(d.key, 61);
+        assert!((d.pressure - 0.5).abs() < 0.003 && (d.morph - 0.25).abs() < 0.003);
+        assert!((d.level - 1.0).abs() < 1e-6);
+        assert_eq!(unpack(0), None);
+    }
 }

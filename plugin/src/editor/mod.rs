@@ -1,5 +1,5 @@
 //! The editor (egui, through `nice-plug-egui`): the parameters, a live view of the
-//! folds, the tract, a vowel pad and a keyboard.
+//! folds, the tract, a vowel pad with a dot for each sounding voice, and a keyboard.
 //!
 //! It reads only what the audio thread publishes for it ([`EditorLink`]: the scope ring
 //! and the meters) and the shared parameters; it writes only parameters (through the
@@ -127,7 +127,9 @@ impl NiceEguiApp for App {
                 });
                 ui.vertical(|ui| {
                     ui.label(RichText::new("Vowel pad (F2 × F1; drag to morph)").strong());
-                    tract_view::vowel_pad(ui, &patch, &self.params, &gui, egui::vec2(half, bottom));
+                    let dots: Vec<_> = self.link.dots.read().collect();
+                    let size = egui::vec2(half, bottom);
+                    tract_view::vowel_pad(ui, &patch, &self.params, &gui, &dots, size);
                 });
             });
         });

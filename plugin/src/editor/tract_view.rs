@@ -12,6 +12,7 @@ use super::{ACCENT, ENTRY, FLOW};
 use fulcrum_core::params::Param;
 
 use super::controls;
+use crate::monitor::VoiceDot;
 use crate::params::FulcrumParams;
 
 /// Formant axis of the formant view, Hz.
@@ -123,6 +124,12 @@ pub fn draw_tract(ui: &mut Ui, patch: &Patch, size: Vec2) {
     }
 }
 
+/// A key's name, as C4 for 60.
+fn key_name(key: u8) -> String {
+    const NAMES: [&str; 12] = ["C", "C♯", "D", "D♯", "E", "F", "F♯", "G", "G♯", "A", "A♯", "B"];
+    format!("{}{}", NAMES[usize::from(key % 12)], i32::from(key / 12) - 1)
+}
+
 /// Where a vowel sits on the pad.
 fn pad_point(rect: &Rect, f1_hz: f32, f2_hz: f32) -> Pos2 {
     let u = (f2_hz - PAD_F2_HZ.0) / (PAD_F2_HZ.1 - PAD_F2_HZ.0);
@@ -135,8 +142,17 @@ fn pad_point(rect: &Rect, f1_hz: f32, f2_hz: f32) -> Pos2 {
 
 /// The vowel pad: the ten vowels at their F1 and F2 (Peterson & Barney 1952, men); vowel
 /// A and B joined by the morph line with its handle. Dragging moves the morph along the
-/// line; a click on a vowel makes it vowel A, a right click vowel B.
-pub fn vowel_pad(ui: &mut Ui, patch: &Patch, params: &FulcrumParams, gui: &GuiContext, size: Vec2) {
+/// line; a click on a vowel makes it vowel A, a right click vowel B. Each sounding voice
+/// is a dot on the line at its own morph, as large as its pressure, as bright as its
+/// level, with its key's name.
+pub fn vowel_pad(
+    ui: &mut Ui,
+    patch: &Patch,
+    params: &FulcrumParams,
+    gui: &GuiContext,
+    voices: &[VoiceDot],
+    size: Vec2,
+) {
     let (response, painter) = ui.allocate_painter(size, Sense::click_and_drag());
     let rect = response.rect;
     painter.rect_filled(rect, 4.0, Color32::from_gray(18));
@@ -150,6 +166,19 @@ pub fn vowel_pad(ui: &mut Ui, patch: &Patch, params: &FulcrumParams, gui: &GuiCo
     let x = patch.morph.clamp(0.0, 1.0) as f32;
     painter.line_segment([a, b], Stroke::new(2.0, ACCENT));
     painter.circle_filled(a + (b - a) * x, 7.0, ACCENT);
+    for v in voices {
+        let p = a + (b - a) * v.morph;
+        let alpha = (80.0 + 175.0 * v.level) as u8;
+        let colour = Color32::from_rgba_unmultiplied(0x5C, 0xC8, 0xFF, alpha);
+        painter.circle_stroke(p, 5.0 + 9.0 * v.pressure, Stroke::new(2.0, colour));
+        painter.text(
+            p + egui::vec2(0.0, 8.0 + 9.0 * v.pressure),
+            egui::Align2::CENTER_TOP,
+            key_name(v.key),
+            egui::FontId::monospace(10.0),
+            colour,
+        );
+    }
     for v in Vowel::ALL {
         let p = point(v);
         let chosen = v == patch.vowel_a || v == patch.vowel_b;
