@@ -114,3 +114,31 @@ fn an_offset_of_a_row_not_per_note_is_ignored_and_a_note_that_ends_is_reported()
     assert_eq!((ended.key, ended.tag), (50, tag(3)));
     assert_eq!(e.take_ended(), None);
 }
+
+#[test]
+fn a_note_that_takes_a_voice_does_not_keep_the_vowel_of_the_note_before() {
+    use fulcrum_core::offline::formant_measure::lpc_formants_hz;
+    let f2 = |e: &mut Engine| {
+        let mut out = vec![0.0f32; 24_000];
+        e.process(&mut out);
+        let x: Vec<f64> = out[12_000..].iter().map(|v| f64::from(*v)).collect();
+        lpc_formants_hz(&x, FS_HZ, 12, 4000.0, 3.0)[1]
+    };
+    let one = Patch { voices: 1, vibrato_depth_cents: 0.0, ..Patch::default() };
+    let mut fresh = Engine::new(one, FS_HZ).unwrap();
+    fresh.handle(Event::NoteOn { key: 52, velocity: 1.0 });
+    let alone = f2(&mut fresh);
+    let mut e = Engine::new(one, FS_HZ).unwrap();
+    e.handle(Event::TaggedNoteOn { key: 45, velocity: 1.0, tag: tag(1) });
+    let bright = Expression::Brightness(1.0);
+    e.handle(Event::NoteExpression { note: NoteRef::Id(1), expression: bright });
+    let towards_b = f2(&mut e);
+    e.handle(Event::TaggedNoteOn { key: 52, velocity: 1.0, tag: tag(2) });
+    let after = f2(&mut e);
+    println!(
+        "F2: fresh note {alone:.0} Hz, bright note {towards_b:.0} Hz, the note after {after:.0} Hz"
+    );
+    assert!(towards_b > alone + 500.0);
+    assert!((after - alone).abs() < 0.03 * alone);
+    assert_eq!(e.take_ended().map(|n| n.tag), Some(tag(1)));
+}

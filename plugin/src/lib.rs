@@ -217,6 +217,7 @@ impl Plugin for Fulcrum {
     ) -> bool {
         self.patch = self.params.patch();
         self.midi = MidiInput::new();
+        context.set_current_voice_capacity(self.patch.voices as u32);
         match Engine::new(self.patch, f64::from(config.sample_rate)) {
             Ok(engine) => {
                 // The latency of the slowest quality and tract at this rate, which every

@@ -309,7 +309,13 @@ impl NoteExpr {
         let was_active = self.active;
         self.active = moving || !at_rest;
         if !self.active {
-            return TractMoves::default();
+            // Back to the shared tract, if the note's own was cut short (a new note on
+            // the voice cleared it at once).
+            let back = |given: f64, shared: f64| (was_active && given != shared).then_some(shared);
+            return TractMoves {
+                morph: back(self.morph_given, shared.morph),
+                length_cm: back(self.length_given_cm, shared.tract_length_cm),
+            };
         }
         if !was_active {
             self.morph_given = shared.morph;
