@@ -7,10 +7,11 @@
 //! the property tests.
 
 use fulcrum_core::dsp::Noise;
-use fulcrum_core::engine::{Engine, Event};
+use fulcrum_core::engine::{Engine, Event, Expression, NoteRef, NoteTag};
 use fulcrum_core::glottis::{Contact, Model, ParamId};
 use fulcrum_core::offline::analysis::pitch_hz;
 use fulcrum_core::offline::formant_measure::{impulse_response, resonances_hz};
+use fulcrum_core::params::Param;
 use fulcrum_core::tract::{Tract, TractKind, TractParams};
 use fulcrum_core::voice::{Drive, MAX_VOICES, OUTPUT_LIMIT, Patch, Quality, VoiceMode, midi_to_hz};
 use fulcrum_core::vowel::Vowel;
@@ -100,7 +101,37 @@ fn any_event() -> impl Strategy<Value = Event> {
         any::<bool>().prop_map(Event::Sustain),
         Just(Event::AllNotesOff),
         Just(Event::AllSoundOff),
+        (any::<u8>(), wild_value(), any::<u8>(), any::<i32>()).prop_map(
+            |(key, velocity, c, id)| {
+                Event::TaggedNoteOn {
+                    key,
+                    velocity,
+                    tag: NoteTag { channel: c & 15, id: Some(id & 3) },
+                }
+            }
+        ),
+        (0..7usize, wild_value(), any::<i32>()).prop_map(|(kind, v, id)| Event::NoteExpression {
+            note: NoteRef::Id(id & 3),
+            expression: expression(kind, v),
+        }),
+        (0..Param::ALL.len(), wild_value(), any::<u8>()).prop_map(|(row, offset, c)| {
+            Event::NoteModulation { note: NoteRef::Channel(c & 15), param: Param::ALL[row], offset }
+        }),
+        wild_value().prop_map(Event::Pressure),
     ]
+}
+
+/// The expression `kind` (0–6) at `v`.
+fn expression(kind: usize, v: f64) -> Expression {
+    [
+        Expression::Pressure,
+        Expression::Tuning,
+        Expression::Vibrato,
+        Expression::Brightness,
+        Expression::Breath,
+        Expression::Volume,
+        Expression::Pan,
+    ][kind % 7](v)
 }
 
 /// Renders `seconds` and checks every sample against the output bound.
@@ -325,6 +356,42 @@ fn midi_abuse_neither_crashes_nor_allocates_nor_sticks() {
     assert_eq!(e.active_voices(), 0);
     e.process(&mut block);
     assert!(block.iter().all(|v| v.abs() < 1e-3), "all-sound-off is immediate");
+
+    // Per-note expression: tagged notes, offsets of every row and every expression,
+    // in stereo, and the ended notes taken.
+    let mut right = vec![0.0f32; 256];
+    let before = allocations();
+    for i in 0..10_000u32 {
+        let id = (i % 24) as i32;
+        let x = noise.uniform();
+        e.handle(match i % 5 {
+            0 => Event::TaggedNoteOn {
+                key: (40 + i % 40) as u8,
+                velocity: 0.8,
+                tag: NoteTag { channel: (i % 16) as u8, id: Some(id) },
+            },
+            1 => Event::NoteExpression {
+                note: NoteRef::Id(id),
+                expression: expression(i as usize, x),
+            },
+            2 => Event::NoteModulation {
+                note: NoteRef::Id(id),
+                param: Param::ALL[i as usize % Param::ALL.len()],
+                offset: 10.0 * x,
+            },
+            3 => Event::Pressure(x.abs()),
+            _ => Event::TaggedNoteOff {
+                key: (40 + (i * 3) % 40) as u8,
+                tag: NoteTag { channel: (i % 16) as u8, id: None },
+            },
+        });
+        if i % 50 == 0 {
+            e.process_stereo(&mut block, &mut right);
+            while e.take_ended().is_some() {}
+        }
+    }
+    assert!(block.iter().chain(&right).all(|v| v.is_finite()));
+    assert_eq!(allocations() - before, 0, "per-note expression allocated");
 }
 
 /// Length of the long run, s: quick by default, one hour with `FULCRUM_LONG_RUN_S=3600`.
