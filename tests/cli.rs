@@ -448,3 +448,54 @@ fn every_parameter_of_the_table_is_taken_by_render() {
         }
     }
 }
+
+/// A one-track standard MIDI file of `events` (delta ticks, bytes) at 480 ticks per beat
+/// and 120 beats per minute.
+fn smf(events: &[(u32, &[u8])]) -> Vec<u8> {
+    let mut track = Vec::new();
+    for (delta, bytes) in events {
+        // Deltas here stay below 2^14: two bytes of variable length at most.
+        if *delta >= 0x80 {
+            track.push(0x80 | (delta >> 7) as u8);
+        }
+        track.push((delta & 0x7F) as u8);
+        track.extend_from_slice(bytes);
+    }
+    track.extend_from_slice(&[0, 0xFF, 0x2F, 0]);
+    let mut out = b"MThd\x00\x00\x00\x06\x00\x00\x00\x01\x01\xE0MTrk".to_vec();
+    out.extend_from_slice(&(track.len() as u32).to_be_bytes());
+    out.extend(track);
+    out
+}
+
+#[test]
+fn render_reads_a_midi_file_as_mpe_with_the_mpe_parameter() {
+    use fulcrum_core::offline::analysis::pitch_hz;
+    let dir = scratch("mpe");
+    // Channel 2: a bend of 341/8192 of the range up, then A3 for a second.
+    let bend = 8192 + 341;
+    let mid = dir.join("mpe.mid");
+    let file = smf(&[
+        (0, &[0xE1, (bend & 0x7F) as u8, (bend >> 7) as u8]),
+        (0, &[0x91, 57, 100]),
+        (960, &[0x81, 57, 0]),
+    ]);
+    std::fs::write(&mid, file).unwrap();
+    let pitch = |extra: &[&str]| {
+        let wav = dir.join("m.wav");
+        let args = ["render", "--midi", s(&mid), "--wav", s(&wav), "--param"];
+        let still = ["vibrato_depth_cents=0", "--param", "jitter=0"];
+        let out = fulcrum(&[&args[..], &still[..], extra].concat());
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let mut r = hound::WavReader::open(&wav).unwrap();
+        let x: Vec<f64> = r.samples::<f32>().map(|v| f64::from(v.unwrap())).collect();
+        let f = pitch_hz(&x[24_000..43_200], 48_000.0, 50.0, 1500.0).unwrap();
+        1200.0 * (f / 220.0).log2()
+    };
+    // MPE: the member channel's ±48 semitones; plain MIDI: the patch's ±2.
+    let (mpe, plain) = (pitch(&["--param", "mpe=true"]), pitch(&[]));
+    let semitones = 341.0 / 8192.0;
+    println!("bent A3: {mpe:.2} cents as MPE, {plain:.2} cents as plain MIDI");
+    assert!((mpe - 100.0 * 48.0 * semitones).abs() < 2.0);
+    assert!((plain - 100.0 * 2.0 * semitones).abs() < 2.0);
+}
