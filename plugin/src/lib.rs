@@ -1,8 +1,12 @@
 //! Fulcrum as a CLAP and VST3 instrument: nice-plug glue around the core
 //! [`Engine`], and nothing more. The parameters are the core's table ([`params`]);
 //! states of earlier versions are brought up to date ([`state`]); note events split
-//! each block so that every event lands on its own sample; the engine is built at the
-//! host's sample rate in `activate`, and `process` never allocates.
+//! each block so that every event lands on its own sample; MIDI channel messages are
+//! read plain or as MPE by the core's [`MidiInput`], CLAP note expressions and
+//! polyphonic modulation become the engine's per-note events, and every note that ends
+//! is reported to the host (`VoiceTerminated`); the output is stereo, each voice at its
+//! pan; the engine is built at the host's sample rate in `activate`, and `process` never
+//! allocates.
 
 // nice-plug's export macros (`nice_export_clap!`, `nice_export_vst3!`) expand to the
 // C ABI entry points, which are `unsafe` code: allowed for this crate, whose own code

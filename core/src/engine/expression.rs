@@ -31,7 +31,7 @@ use crate::voice::{VoiceControls, phonation_threshold_pa};
 
 use super::controls::CONTROL_PERIOD;
 
-/// The rows a note may offset, in the order of [`NoteExpr`]'s offsets: the table's rows
+/// The rows a note may offset, in the order of a voice's offsets: the table's rows
 /// marked `per_note`.
 pub const PER_NOTE: [Param; 9] = [
     Param::X0,
