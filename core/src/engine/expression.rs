@@ -164,6 +164,8 @@ pub(super) struct NoteExpr {
     end: Ends,
     /// The phonation threshold of the voice's fold at the period's end, Pa.
     threshold_pa: f64,
+    /// Every offset and expression asked for is at rest (nothing to glide to).
+    targets_at_rest: bool,
     /// The morph and tract length last given to the voice.
     morph_given: f64,
     length_given_cm: f64,
@@ -220,6 +222,7 @@ impl NoteExpr {
             start: rest,
             end: rest,
             threshold_pa: 0.0,
+            targets_at_rest: true,
             morph_given: 0.0,
             length_given_cm: 0.0,
         }
@@ -259,6 +262,7 @@ impl NoteExpr {
         for (g, rest) in self.expression_glides.iter_mut().zip(EXPRESSION_REST) {
             g.jump(rest);
         }
+        self.targets_at_rest = true;
     }
 
     /// Sets the offset of `param` (a row marked `per_note`; others are ignored), in the
@@ -271,6 +275,7 @@ impl NoteExpr {
             let info = param.info();
             let span = info.max - info.min;
             self.offsets[i] = offset.clamp(-span, span);
+            self.targets_at_rest = false;
             if self.fresh {
                 self.offset_glides[i].jump(self.offsets[i]);
             }
@@ -284,6 +289,7 @@ impl NoteExpr {
         if v.is_finite() {
             let (lo, hi) = EXPRESSION_RANGE[i];
             self.expressions[i] = v.clamp(lo, hi);
+            self.targets_at_rest = false;
             if self.fresh {
                 self.expression_glides[i].jump(self.expressions[i]);
             }
@@ -296,6 +302,10 @@ impl NoteExpr {
     /// if it is active.
     pub(super) fn begin(&mut self, shared: &Shared, pressure_all: f64) -> TractMoves {
         self.fresh = false;
+        if !self.active && self.targets_at_rest && pressure_all == 0.0 {
+            // At rest and staying there: the glides are on their targets.
+            return TractMoves::default();
+        }
         let mut moving = false;
         for (g, t) in self.offset_glides.iter_mut().zip(self.offsets) {
             moving |= g.advance(t);

@@ -51,6 +51,9 @@ pub struct Engine {
     pressure: f64,
     /// Each voice's note and its own expression, by voice index.
     notes: Vec<NoteExpr>,
+    /// The voices whose notes have a tag or their own expression, one bit per voice: the
+    /// only ones the control periods and the end of each piece visit.
+    live: u64,
     /// Notes that ended and were not taken yet.
     ended: EndedQueue,
     age: u64,
@@ -142,6 +145,7 @@ impl Engine {
             sustain: false,
             pressure: 0.0,
             notes: (0..MAX_VOICES).map(|_| NoteExpr::new(fs_hz)).collect(),
+            live: 0,
             ended: EndedQueue::new(),
             age: 0,
             sample_index: 0,
@@ -339,6 +343,7 @@ impl Engine {
             self.ended.push(ended);
         }
         note.start(key, tag);
+        self.live |= 1 << index;
     }
 
     fn note_on(&mut self, key: u8, velocity: f64, tag: NoteTag) {
@@ -493,9 +498,10 @@ impl Engine {
     /// After a piece of `n` samples: the notes whose voices fell asleep have ended.
     fn end_piece(&mut self, n: usize) {
         self.sample_index += n as u64;
-        for (v, note) in self.voices.iter().zip(&mut self.notes) {
+        for i in bits(self.live) {
+            let note = &mut self.notes[i];
             if let Some(ended) = note.ended()
-                && v.is_asleep()
+                && self.voices[i].is_asleep()
             {
                 self.ended.push(ended);
                 note.clear();
@@ -508,11 +514,12 @@ impl Engine {
     fn begin_notes(&mut self) {
         let shared = self.controls.shared();
         let (a, b) = (self.patch.vowel_a, self.patch.vowel_b);
-        for (v, note) in self.voices.iter_mut().zip(&mut self.notes) {
-            if note.tag.is_none() && !note.active {
-                continue;
-            }
+        for i in bits(self.live) {
+            let (v, note) = (&mut self.voices[i], &mut self.notes[i]);
             let moves = note.begin(&shared, self.pressure);
+            if note.tag.is_none() && !note.active {
+                self.live &= !(1 << i);
+            }
             if let Some(morph) = moves.morph {
                 v.set_morph(a, b, morph);
             }
@@ -615,6 +622,20 @@ impl Engine {
             .map(|(i, _)| i)
     }
 }
+
+/// The indices of the bits set in `mask`, lowest first.
+fn bits(mut mask: u64) -> impl Iterator<Item = usize> {
+    core::iter::from_fn(move || {
+        (mask != 0).then(|| {
+            let i = mask.trailing_zeros() as usize;
+            mask &= mask - 1;
+            i
+        })
+    })
+}
+
+// One bit per voice.
+const _: () = assert!(MAX_VOICES <= 64);
 
 /// Placeholder controls of a sample not rendered.
 const SILENT_CONTROLS: VoiceControls = VoiceControls {
