@@ -76,6 +76,7 @@ fn handle_event(
     midi: &mut MidiInput,
     params: &FulcrumParams,
     event: &PluginNoteEvent<Fulcrum>,
+    api: PluginApi,
 ) {
     let mut emit = |e: Event| engine.handle(e);
     match *event {
@@ -115,7 +116,7 @@ fn handle_event(
             }
         }
         _ => {
-            if let Some((voice_id, channel, key, expression)) = note_expression(event) {
+            if let Some((voice_id, channel, key, expression)) = note_expression(event, api) {
                 let note = match (voice_id.id(), key.number()) {
                     (Some(id), _) => NoteRef::Id(id),
                     (None, Some(key)) => midi.note_ref(channel.number().unwrap_or(0), key),
@@ -130,10 +131,17 @@ fn handle_event(
 /// The note and the engine's expression of a note expression event: CLAP's values as
 /// nice-plug passes them on (pressure, vibrato, expression and brightness 0–1, tuning in
 /// semitones, volume a linear gain, pan −1–1); brightness 0.5 is none.
+///
+/// nice-plug 0.4.2's VST3 wrapper swaps two of the VST3 note expressions: it passes
+/// `kExpressionTypeID` (4) on as brightness and `kBrightnessTypeID` (5) as expression.
+/// Under `api` VST3 they are swapped back.
 fn note_expression(
     event: &PluginNoteEvent<Fulcrum>,
+    api: PluginApi,
 ) -> Option<(VoiceID, Channel, Key, Expression)> {
     let v = |x: f32| f64::from(x);
+    let swapped = api == PluginApi::Vst3;
+    let brightness = |x: f32| Expression::Brightness(2.0 * v(x) - 1.0);
     Some(match *event {
         NoteEvent::PolyPressure { voice_id, channel, key, pressure, .. } => {
             (voice_id, channel, key, Expression::Pressure(v(pressure)))
@@ -144,11 +152,13 @@ fn note_expression(
         NoteEvent::PolyVibrato { voice_id, channel, key, vibrato, .. } => {
             (voice_id, channel, key, Expression::Vibrato(v(vibrato)))
         }
-        NoteEvent::PolyBrightness { voice_id, channel, key, brightness, .. } => {
-            (voice_id, channel, key, Expression::Brightness(2.0 * v(brightness) - 1.0))
+        NoteEvent::PolyBrightness { voice_id, channel, key, brightness: x, .. } => {
+            let e = if swapped { Expression::Breath(v(x)) } else { brightness(x) };
+            (voice_id, channel, key, e)
         }
-        NoteEvent::PolyExpression { voice_id, channel, key, expression, .. } => {
-            (voice_id, channel, key, Expression::Breath(v(expression)))
+        NoteEvent::PolyExpression { voice_id, channel, key, expression: x, .. } => {
+            let e = if swapped { brightness(x) } else { Expression::Breath(v(x)) };
+            (voice_id, channel, key, e)
         }
         NoteEvent::PolyVolume { voice_id, channel, key, gain, .. } => {
             (voice_id, channel, key, Expression::Volume(v(gain)))
@@ -286,6 +296,7 @@ impl Plugin for Fulcrum {
                 KeyEvent::Off(key) => Event::NoteOff { key },
             });
         }
+        let api = context.plugin_api();
         // The scope is fed only while someone looks.
         let observe = self.editor_state.is_open();
         let mut next = context.next_event();
@@ -295,7 +306,7 @@ impl Plugin for Fulcrum {
                 if event.timing() as usize > pos {
                     break;
                 }
-                handle_event(&mut engine, &mut self.midi, &self.params, &event);
+                handle_event(&mut engine, &mut self.midi, &self.params, &event, api);
                 next = context.next_event();
             }
             let until = next.map_or(samples, |e| (e.timing() as usize).min(samples));
@@ -314,7 +325,7 @@ impl Plugin for Fulcrum {
         }
         // Events past the block's end (none should be) take effect now.
         while let Some(event) = next {
-            handle_event(&mut engine, &mut self.midi, &self.params, &event);
+            handle_event(&mut engine, &mut self.midi, &self.params, &event, api);
             next = context.next_event();
         }
         // Channels past the second (none in the layouts offered) carry the first.
