@@ -1,10 +1,12 @@
 //! The paper's figures: Figs. 3–6 as PNGs and their measures as a Markdown table, from the
 //! cases of [`fulcrum_core::offline::paper`] at the paper's sample rate; and the vowels: the spectra
 //! of the ten vowels sung through both tracts with their formants, and a table of them;
-//! and the glottal flow of the instrument's voice coupled to its tract and not.
+//! the glottal flow of the instrument's voice coupled to its tract and not; and the MPE
+//! chord's spectrogram.
 
 mod coupling;
 pub(crate) mod plot;
+pub(crate) mod spectrogram;
 mod vowels;
 
 use std::fmt;
@@ -110,6 +112,9 @@ pub fn write_figures(out_dir: &Path) -> Result<Vec<PathBuf>, FiguresError> {
     written.push(write_text(out_dir, "vowels.md", &vowels.markdown())?);
     let path = out_dir.join("coupling.png");
     plot::write_png(&path, &pulses.figure()).map_err(|e| output_error(&path, &e))?;
+    written.push(path);
+    let path = out_dir.join("mpe.png");
+    spectrogram::write(&path).map_err(|e| output_error(&path, &e))?;
     written.push(path);
     Ok(written)
 }
@@ -418,11 +423,16 @@ mod tests {
                 "metrics.md",
                 "vowels.png",
                 "vowels.md",
-                "coupling.png"
+                "coupling.png",
+                "mpe.png"
             ]
         );
         let pngs = files[..4].iter().map(|p| (p, plot::SIZE_PX));
-        let others = [(&files[5], vowels::SIZE_PX), (&files[7], plot::SIZE_PX)];
+        let others = [
+            (&files[5], vowels::SIZE_PX),
+            (&files[7], plot::SIZE_PX),
+            (&files[8], spectrogram::SIZE_PX),
+        ];
         for (png, size) in pngs.chain(others) {
             let bytes = fs::read(png).unwrap();
             assert_eq!(png_size(&bytes), size, "{}", png.display());

@@ -346,6 +346,14 @@ macro_rules! param_rows {
                 kind: LINEAR, display: plain(" dB", 1), smoothing_s: GLIDE_S,
                 per_note: true, host: true, since: V0_1,
             }
+            Mpe {
+                field: mpe: bool,
+                id: "mpe", key: "mpe", name: "MPE",
+                help: "MIDI read as MPE (RP-053): each note on a member channel of its own, its bend (±48 semitones until RPN 0 sets a range), pressure and controller 74 its own; an MPE configuration message (RPN 6) also switches it on.",
+                group: Group::Voices, unit: "", min: 0.0, max: 1.0, default: 0.0, kind: Kind::Toggle,
+                display: plain("", 0), smoothing_s: 0.0, per_note: false, host: true,
+                since: V0_2,
+            }
         }
     };
 }

@@ -349,6 +349,7 @@ mod tests {
             gain_db: -6.02,
             voice: crate::voice_type::VoiceType::new(0.75).unwrap(),
             shapes: crate::tract::ShapeSet::Tuned,
+            mpe: true,
         }
     }
 
