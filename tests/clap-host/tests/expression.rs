@@ -111,7 +111,7 @@ fn harmonics_db(x: &[f64], f0_hz: f64, n: usize) -> Vec<f64> {
 
 /// The second formant of a sung vowel, Hz.
 fn f2_hz(x: &[f64]) -> f64 {
-    let f = lpc_formants_hz(x, FS_HZ, 12, 4000.0, 3.0);
+    let f = lpc_formants_hz(&[x], FS_HZ, 12, 4000.0, 500.0);
     assert!(f.len() >= 2, "formants {f:?}");
     f[1]
 }
