@@ -352,13 +352,32 @@ const GOLDEN_FS_HZ: f64 = 48_000.0;
 const GOLDEN_SKIP: usize = 4800;
 const GOLDEN_LEN: usize = 960;
 const GOLDEN_STEP: usize = 4;
-/// Largest difference allowed, relative to the golden peak.
+/// Largest difference of the formant filter's render from its golden file, relative to the
+/// golden peak.
 const GOLDEN_TOLERANCE: f64 = 1e-6;
+
+/// The tube's render against its golden file, written by the tube in f64 (commit
+/// 4ef9cad): the tube now runs its waves and junctions in f32, whose rounding moves each
+/// sample by about 1e−5 of the peak, so it is held to physical bounds instead of the
+/// formant filter's 1e−6: the difference at least 70 dB below the signal (RMS over RMS)
+/// and the level within 0.05 dB.
+const GOLDEN_TUBE_DIFFERENCE_DB: f64 = -70.0;
+const GOLDEN_TUBE_LEVEL_DB: f64 = 0.05;
 
 fn golden_render(kind: TractKind) -> Vec<f64> {
     let u = glottal_flow(GOLDEN_FS_HZ, (GOLDEN_SKIP + GOLDEN_LEN) as f64 / GOLDEN_FS_HZ);
     let mut t = Tract::new(kind, GOLDEN_FS_HZ, Vowel::Aa, &TractParams::default()).unwrap();
     t.process(&u)[GOLDEN_SKIP..].iter().step_by(GOLDEN_STEP).copied().collect()
+}
+
+fn rms(x: &[f64]) -> f64 {
+    (x.iter().map(|v| v * v).sum::<f64>() / x.len() as f64).sqrt()
+}
+
+/// `got − want` over `want`, RMS over RMS, dB.
+fn difference_db(got: &[f64], want: &[f64]) -> f64 {
+    let diff: Vec<f64> = got.iter().zip(want).map(|(a, b)| a - b).collect();
+    20.0 * (rms(&diff) / rms(want)).log10()
 }
 
 fn check_golden(kind: TractKind) {
@@ -380,9 +399,47 @@ fn check_golden(kind: TractKind) {
     let want: Vec<f64> =
         text.lines().filter(|l| !l.starts_with('#')).map(|l| l.trim().parse().unwrap()).collect();
     assert_eq!(got.len(), want.len(), "{path}");
+    if kind == TractKind::Tube {
+        let apart = difference_db(&got, &want);
+        let level = 20.0 * (rms(&got) / rms(&want)).log10();
+        println!(
+            "tube against its f64 golden render: difference {apart:.1} dB, level {level:+.5} dB"
+        );
+        assert!(apart < GOLDEN_TUBE_DIFFERENCE_DB, "tube: difference {apart:.1} dB");
+        assert!(level.abs() < GOLDEN_TUBE_LEVEL_DB, "tube: level {level:+.4} dB");
+        return;
+    }
     let scale = peak(&want);
     let worst = got.iter().zip(&want).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
     assert!(worst <= GOLDEN_TOLERANCE * scale, "{kind}: differs by {worst} (peak {scale})");
+}
+
+/// The tube's two SIMD paths (the x86-64 baseline and AVX2 with FMA, where the CPU has
+/// it) sing the same: over 0.3 s of the glottal flow through /ɑ/ at 44.1 and 48 kHz their
+/// outputs differ by at least 85 dB less than the signal, and the level by less than
+/// 0.001 dB. What differs is f32's rounding, which the FMA's single rounding changes:
+/// measured −96 dB, as far as the f32 tube lies from the f64 one (`golden_tube`, −97 dB).
+#[test]
+fn both_simd_paths_of_the_tube_sing_the_same() {
+    use fulcrum_core::dsp::Simd;
+    let data = VowelData::builtin().unwrap();
+    let best = Simd::best_available();
+    println!("SIMD paths compared: baseline and {}", best.name());
+    for fs in [44_100.0, 48_000.0] {
+        let u = glottal_flow(fs, 0.3);
+        let render = |simd: Simd| -> Vec<f64> {
+            let mut tube =
+                Tube::new(fs, TubeParams::default(), data.area_function(Vowel::Aa)).unwrap();
+            tube.set_simd(simd);
+            u.iter().map(|&x| tube.tick(x)).collect()
+        };
+        let (base, fast) = (render(Simd::Baseline), render(best));
+        let apart = difference_db(&fast, &base);
+        let level = 20.0 * (rms(&fast) / rms(&base)).log10();
+        println!("{fs} Hz: {} against baseline {apart:.1} dB, level {level:+.6} dB", best.name());
+        assert!(apart < -85.0, "{fs} Hz: {apart:.1} dB");
+        assert!(level.abs() < 1e-3, "{fs} Hz: level {level} dB");
+    }
 }
 
 #[test]

@@ -25,7 +25,10 @@
 //! magnitude is −∞; it is floored at [`MAGNITUDE_FLOOR`], below the stopband, which also
 //! spares the delay that attenuation beyond need would cost (the integral above).
 
+use std::sync::{Arc, Mutex};
+
 use crate::dsp::fft::fft;
+use crate::dsp::simd::{DOT_LANES, Simd};
 
 /// Kaiser window shape β: sidelobes near −80 dB (Kaiser 1974, the `A ≈ 80 dB` row of his
 /// design rule β = 0.1102·(A − 8.7)).
@@ -53,48 +56,84 @@ const CEPSTRUM_FFT_PER_TAP: usize = 16;
 /// −200 dB), with the stopband still below −80 dB.
 const MAGNITUDE_FLOOR: f64 = 5.623_413_251_903_491e-5;
 
-/// Accumulators of the dot product: independent partial sums that the compiler keeps in
-/// SIMD registers (a single running sum would be one long chain of dependent additions).
-const LANES: usize = 8;
+/// The history and the taps are padded to a multiple of this: the partial sums of
+/// [`Simd::dot`].
+const LANES: usize = DOT_LANES;
 
 /// Down-sampler by an integer factor. Allocates only in [`Decimator::new`].
 ///
 /// The history is kept twice over (each sample is written at `pos` and `pos + len`), so
 /// the newest `len` samples always lie in one contiguous slice and the output is one dot
-/// product with the taps, summed in `LANES` partial sums. The taps are padded with
-/// zeros to a multiple of `LANES`. Against a single running sum in tap order, this
-/// changes the output only by the rounding of the sum (about 1e−16 of it).
+/// product with the taps, summed in `LANES` partial sums ([`Simd::dot`]). The taps are
+/// padded with zeros to a multiple of `LANES`.
+///
+/// Samples and taps are f32: the decimators belong to the tract and the output stages,
+/// where f32's 24 bits (a rounding 145 dB below the signal) are far below anything the
+/// output carries (`core/tests/vowels.rs` compares the tube with an f64 render). The
+/// taps are computed in f64 once per factor and process and shared by every decimator of
+/// that factor (read only), so 64 voices do not hold 64 copies of them in the cache.
 #[derive(Clone, Debug)]
 pub struct Decimator {
     /// Taps, oldest sample first (the impulse response reversed), zero-padded at the old
     /// end to a multiple of `LANES`.
-    taps: Vec<f64>,
+    taps: Arc<[f32]>,
     /// Two copies of the last `taps.len()` inputs.
-    ring: Vec<f64>,
+    ring: Vec<f32>,
     /// Where the next input goes (0 ≤ pos < taps.len()).
     pos: usize,
     /// Group delay at 0 Hz, input samples.
     delay: f64,
+    simd: Simd,
+}
+
+/// The factor, padded reversed taps and delay at 0 Hz of one design.
+type Design = (usize, Arc<[f32]>, f64);
+
+/// The designs of every factor built so far, shared by the decimators.
+static SHARED_TAPS: Mutex<Vec<Design>> = Mutex::new(Vec::new());
+
+/// The padded, reversed taps of a decimator by `factor` and their delay at 0 Hz, input
+/// samples: computed the first time a factor is asked for, then shared.
+fn shared_taps(factor: usize) -> (Arc<[f32]>, f64) {
+    // A poisoned lock still holds complete entries: each is pushed whole.
+    let mut cache = SHARED_TAPS.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+    if let Some((_, taps, delay)) = cache.iter().find(|(f, _, _)| *f == factor) {
+        return (Arc::clone(taps), *delay);
+    }
+    let h = minimum_phase(&linear_phase_taps(factor));
+    let delay = dc_group_delay(&h);
+    // Leading zeros: they meet the oldest samples of the padded history.
+    let padded = h.len().div_ceil(LANES) * LANES;
+    let mut taps = vec![0.0f32; padded - h.len()];
+    taps.extend(h.iter().rev().map(|&v| v as f32));
+    let taps: Arc<[f32]> = taps.into();
+    cache.push((factor, Arc::clone(&taps), delay));
+    (taps, delay)
 }
 
 impl Decimator {
-    /// A decimator by `factor` (≥ 2). Allocates, and computes the minimum-phase taps: four
-    /// FFTs of `16·len` points rounded up to a power of two.
+    /// A decimator by `factor` (≥ 2). Allocates; the first decimator of a factor computes
+    /// the minimum-phase taps (four FFTs of `16·len` points rounded up to a power of two).
     pub fn new(factor: usize) -> Self {
-        let h = minimum_phase(&linear_phase_taps(factor));
-        let delay = dc_group_delay(&h);
-        let len = h.len();
-        // Leading zeros: they meet the oldest samples of the padded history.
-        let padded = len.div_ceil(LANES) * LANES;
-        let mut taps = vec![0.0; padded - len];
-        taps.extend(h.iter().rev());
-        Self { taps, ring: vec![0.0; 2 * padded], pos: 0, delay }
+        Self::with_simd(factor, Simd::detect())
+    }
+
+    /// The same on the given SIMD path (to compare the paths).
+    pub fn with_simd(factor: usize, simd: Simd) -> Self {
+        let (taps, delay) = shared_taps(factor);
+        let ring = vec![0.0; 2 * taps.len()];
+        Self { taps, ring, pos: 0, delay, simd }
+    }
+
+    /// Computes the dot product on `simd` from now on.
+    pub const fn set_simd(&mut self, simd: Simd) {
+        self.simd = simd;
     }
 
     /// The impulse response, newest input first (`h[0]` weighs the newest sample), then
     /// the few zeros that pad it to a multiple of `LANES`.
     pub fn impulse_response(&self) -> impl Iterator<Item = f64> + '_ {
-        self.taps.iter().rev().copied()
+        self.taps.iter().rev().map(|&v| f64::from(v))
     }
 
     /// Group delay at 0 Hz, input samples: `Σ n·h[n] / Σ h[n]`, the delay of anything
@@ -107,6 +146,7 @@ impl Decimator {
     #[inline]
     pub fn push(&mut self, x: f64) {
         let len = self.taps.len();
+        let x = x as f32;
         self.ring[self.pos] = x;
         self.ring[self.pos + len] = x;
         self.pos = if self.pos + 1 == len { 0 } else { self.pos + 1 };
@@ -117,16 +157,7 @@ impl Decimator {
     pub fn output(&self) -> f64 {
         let len = self.taps.len();
         // Oldest to newest: ring[pos] is the oldest sample, taps[0] its weight.
-        let history = &self.ring[self.pos..self.pos + len];
-        let mut acc = [0.0; LANES];
-        for (x, h) in history.chunks_exact(LANES).zip(self.taps.chunks_exact(LANES)) {
-            for k in 0..LANES {
-                acc[k] += x[k] * h[k];
-            }
-        }
-        let (a, b) = acc.split_at(LANES / 2);
-        let quad: [f64; LANES / 2] = core::array::from_fn(|k| a[k] + b[k]);
-        (quad[0] + quad[2]) + (quad[1] + quad[3])
+        f64::from(self.simd.dot(&self.ring[self.pos..self.pos + len], &self.taps))
     }
 
     /// Clears the history.
@@ -137,6 +168,7 @@ impl Decimator {
     /// Sets the whole history to `x`, as if the input had stood at `x` for ever: the
     /// output is then `x` (the gain at 0 Hz is 1).
     pub fn fill(&mut self, x: f64) {
+        let x = x as f32;
         self.ring.iter_mut().for_each(|v| *v = x);
     }
 
@@ -151,7 +183,8 @@ impl Decimator {
         let other_len = other.taps.len();
         // `other`'s history by age, 0 its newest sample; the age −1, a step of its rate
         // after the newest, extrapolated.
-        let sample = |age: usize| other.ring[other.pos + other_len - 1 - age.min(other_len - 1)];
+        let sample =
+            |age: usize| f64::from(other.ring[other.pos + other_len - 1 - age.min(other_len - 1)]);
         let at_age = |age: isize| match usize::try_from(age) {
             Ok(age) => sample(age),
             Err(_) => 2.0 * sample(0) - sample(1),
@@ -163,7 +196,7 @@ impl Decimator {
             // At least −1, and a few hundred at most: the cast cannot truncate.
             let whole = age.floor() as isize;
             let frac = age - whole as f64;
-            *v = at_age(whole) + frac * (at_age(whole + 1) - at_age(whole));
+            *v = (at_age(whole) + frac * (at_age(whole + 1) - at_age(whole))) as f32;
         }
         self.ring.copy_within(..len, len);
         self.pos = 0;

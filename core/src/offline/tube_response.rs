@@ -83,7 +83,7 @@ impl Div for Complex {
     }
 }
 
-impl TubeView<'_> {
+impl TubeView {
     /// The radiated pressure per unit of host-rate flow at `f_hz`, as a magnitude (Pa
     /// per m³/s, up to the constant gain of the radiation, which does not move peaks).
     fn magnitude(&self, f_hz: f64) -> f64 {

@@ -4,7 +4,7 @@
 
 use super::radiation::{Differentiator, LipModel, LipReflection, Radiation};
 use super::{SMOOTHING_TIME_S, TractError, check_rate, smoothing_coefficient};
-use crate::dsp::Decimator;
+use crate::dsp::{Decimator, Simd};
 use crate::vowel::{AreaFunction, mean_section_log_area};
 
 /// Speed of sound in the warm, humid air of the tract, m/s: 35 000 cm/s, the value
@@ -20,10 +20,11 @@ const _: () = assert!(DEFAULT_TRACT_LENGTH_CM == crate::voice_type::TRACT_LENGTH
 
 /// What the frequency-domain model reads from a [`Tube`] (`offline::tube_response`): its coefficients as they are.
 #[derive(Clone, Debug)]
-pub(crate) struct TubeView<'a> {
-    /// Reflection and transmission of junctions 1..n (index 0 unused), loss included.
-    pub k: &'a [f64],
-    pub t: &'a [f64],
+pub(crate) struct TubeView {
+    /// Reflection and transmission of junctions 1..n (index 0 unused), loss included, in
+    /// f64 from the areas (the time-domain tube rounds them to f32).
+    pub k: Vec<f64>,
+    pub t: Vec<f64>,
     /// Fraction of a section added at the glottis end.
     pub frac: f64,
     /// Per-step loss gain.
@@ -65,6 +66,10 @@ pub const DEFAULT_LOSS_BANDWIDTH_HZ: f64 = 10.0;
 pub const MIN_INTERNAL_RATE_HZ: f64 = 80_000.0;
 
 pub use crate::vowel::MAX_SHAPE_SECTIONS;
+
+/// Junctions scattered per group of SIMD lanes: eight f32 lanes of AVX2, two groups of
+/// four of SSE2.
+const JUNCTION_GROUP: usize = 8;
 
 /// The tube's physical parameters.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -142,14 +147,15 @@ pub struct Tube {
     /// Active sections; the first one is `1 + frac` sections long.
     n: usize,
     frac: f64,
-    /// Right-going wave arriving at the lip end of each section.
-    fwd: Vec<f64>,
+    /// Right-going wave arriving at the lip end of each section. The waves and the
+    /// junctions' coefficients are f32 (see [`Tube::step`]).
+    fwd: Vec<f32>,
     /// Left-going wave arriving at the glottis end of each section.
-    bwd: Vec<f64>,
+    bwd: Vec<f32>,
     /// The next step's `fwd` and `bwd`: every junction reads only the previous step's
     /// waves, so writing the new ones apart lets the junctions run in SIMD lanes.
-    fwd_next: Vec<f64>,
-    bwd_next: Vec<f64>,
+    fwd_next: Vec<f32>,
+    bwd_next: Vec<f32>,
     area: Vec<f64>,
     target: Vec<f64>,
     /// The areas of `shape_a` and of `shape_b` over each section of the current layout
@@ -160,8 +166,8 @@ pub struct Tube {
     /// Reflection `k[j]` and transmission `t[j]` of the junction between sections
     /// `j − 1` and `j` (index 0 unused), each times the per-step loss gain, so that a
     /// junction is four multiplications and two additions.
-    k: Vec<f64>,
-    t: Vec<f64>,
+    k: Vec<f32>,
+    t: Vec<f32>,
     lip_area: f64,
     lip_target: f64,
     gliding: bool,
@@ -179,6 +185,8 @@ pub struct Tube {
     radiate: Differentiator,
     u_prev: f64,
     decimator: Option<Decimator>,
+    /// Which compiled version of the junction loop runs.
+    simd: Simd,
 }
 
 impl Tube {
@@ -193,6 +201,8 @@ impl Tube {
             .ceil() as usize
             + 2;
         let zeros = || vec![0.0; capacity];
+        // The junction loop runs over whole groups of `JUNCTION_GROUP` (see `step`).
+        let waves = || vec![0.0f32; capacity + JUNCTION_GROUP];
         let shape_buf = || Vec::with_capacity(MAX_SHAPE_SECTIONS);
         let mut tube = Self {
             params,
@@ -201,16 +211,16 @@ impl Tube {
             rate_hz,
             n: 2,
             frac: 0.0,
-            fwd: zeros(),
-            bwd: zeros(),
-            fwd_next: zeros(),
-            bwd_next: zeros(),
+            fwd: waves(),
+            bwd: waves(),
+            fwd_next: waves(),
+            bwd_next: waves(),
             area: zeros(),
             target: zeros(),
             sections_a: zeros(),
             sections_b: zeros(),
-            k: zeros(),
-            t: zeros(),
+            k: waves(),
+            t: waves(),
             lip_area: 0.0,
             lip_target: 0.0,
             gliding: false,
@@ -227,6 +237,7 @@ impl Tube {
             radiate: Differentiator::new(params.radiation, rate_hz),
             u_prev: 0.0,
             decimator: (factor > 1).then(|| Decimator::new(factor)),
+            simd: Simd::detect(),
         };
         tube.shape_a.extend_from_slice(&shape.areas_m2);
         tube.shape_b.extend_from_slice(&shape.areas_m2);
@@ -356,6 +367,15 @@ impl Tube {
         self.snap();
     }
 
+    /// Runs the junctions and the decimator on `simd` instead of the path
+    /// [`Simd::detect`] chose at construction (to compare the paths).
+    pub fn set_simd(&mut self, simd: Simd) {
+        self.simd = simd;
+        if let Some(d) = &mut self.decimator {
+            d.set_simd(simd);
+        }
+    }
+
     /// The multiple of the host rate the tube runs at: [`tick_at_internal_rate`]
     /// (Self::tick_at_internal_rate) takes this many flow samples per host sample.
     pub const fn internal_factor(&self) -> usize {
@@ -435,54 +455,73 @@ impl Tube {
     }
 
     /// One step at the internal rate.
+    ///
+    /// The waves and the junctions run in f32, eight junctions at a time with AVX2 (four
+    /// with SSE2, see [`Simd`]); the glottal end, the lips and the radiation, one value
+    /// each per step, stay f64. f32's rounding, 6e−8 of each wave per junction, stays far
+    /// below the sound: the tube's formants, level and output agree with an f64 tube to
+    /// within the bounds `core/tests/vowels.rs` measures (`the_f32_tube_sings_what_an_f64_tube_sings`).
     #[inline]
     fn step(&mut self, u: f64) -> f64 {
         let n = self.n;
         let g = self.loss_gain;
-        let rg = self.params.glottal_reflection;
-        let (fwd, bwd) = (&self.fwd[..n], &self.bwd[..n]);
-        let (fwd_next, bwd_next) = (&mut self.fwd_next[..n], &mut self.bwd_next[..n]);
-        // The extra `frac` of a section at the glottis end: a linearly interpolated delay
-        // each way between the glottis and the first junction.
-        let phi = self.frac;
-        let arriving_glottis = (1.0 - phi) * bwd[0] + phi * self.glottis_in_prev;
-        self.glottis_in_prev = bwd[0];
-        let leaving = rg * arriving_glottis + self.inject * u;
-        fwd_next[0] = g * ((1.0 - phi) * leaving + phi * self.glottis_out_prev);
-        self.glottis_out_prev = leaving;
+        self.fwd_next[0] = self.glottal_end(f64::from(self.bwd[0]), u) as f32;
         // Junction j (between sections j − 1 and j) scatters the wave arriving from the
-        // left, fwd[j − 1], and the one arriving from the right, bwd[j].
-        let (k, t) = (&self.k[1..n], &self.t[1..n]);
-        let (from_left, from_right) = (&fwd[..n - 1], &bwd[1..n]);
-        let (to_right, to_left) = (&mut fwd_next[1..n], &mut bwd_next[..n - 1]);
-        // Zipped, so that the loop has no bounds checks and vectorises.
-        let waves_in = from_left.iter().zip(from_right);
-        let waves_out = to_right.iter_mut().zip(to_left.iter_mut());
-        for (((right, left), (&f, &b)), (&kj, &tj)) in waves_out.zip(waves_in).zip(k.iter().zip(t))
-        {
-            *right = tj * f - kj * b;
-            *left = kj * f + tj * b;
-        }
-        let arriving = fwd[n - 1];
+        // left, fwd[j − 1], and the one arriving from the right, bwd[j]. The loop runs
+        // over whole groups of junctions, so that no lane is left to a scalar remainder:
+        // the junctions from n on have k = t = 0 (`layout`) and write zeros beyond the
+        // active sections, and into bwd[n − 1], which the lips overwrite below.
+        let m = (n - 1).div_ceil(JUNCTION_GROUP) * JUNCTION_GROUP;
+        let (fwd, bwd) = (&self.fwd, &self.bwd);
+        let (fwd_next, bwd_next) = (&mut self.fwd_next, &mut self.bwd_next);
+        self.simd.scatter(
+            &self.k[1..=m],
+            &self.t[1..=m],
+            (&fwd[..m], &bwd[1..=m]),
+            (&mut fwd_next[1..=m], &mut bwd_next[..m]),
+        );
+        let arriving = f64::from(fwd[n - 1]);
         let reflected = match self.params.lips {
             LipModel::Open => -arriving,
             LipModel::Radiation => self.lips.tick(arriving),
         };
-        bwd_next[n - 1] = g * reflected;
+        bwd_next[n - 1] = (g * reflected) as f32;
         core::mem::swap(&mut self.fwd, &mut self.fwd_next);
         core::mem::swap(&mut self.bwd, &mut self.bwd_next);
         let u_lips = (arriving - reflected) * self.inv_sqrt_z_last;
         self.radiate.tick(u_lips)
     }
 
+    /// The glottal end of one internal step: from the wave arriving at the first
+    /// junction's glottis side (`bwd[0]` of the previous step) and the glottal flow `u`,
+    /// the wave that enters section 0 at this step (`fwd_next[0]`).
+    ///
+    /// The extra `frac` of a section at the glottis end is a linearly interpolated delay
+    /// each way between the glottis and the first junction; at the glottis the arriving
+    /// wave reflects with the glottal reflection and the flow is injected
+    /// (`p⁺ = r·p⁻ + Z0·(1 + r)/2·U`, see [`Self::update_coefficients`]).
+    #[inline]
+    fn glottal_end(&mut self, arriving_section: f64, u: f64) -> f64 {
+        let phi = self.frac;
+        let arriving_glottis = (1.0 - phi) * arriving_section + phi * self.glottis_in_prev;
+        self.glottis_in_prev = arriving_section;
+        let leaving = self.params.glottal_reflection * arriving_glottis + self.inject * u;
+        let entering = self.loss_gain * ((1.0 - phi) * leaving + phi * self.glottis_out_prev);
+        self.glottis_out_prev = leaving;
+        entering
+    }
+
     /// Sections for the current length and rate.
     fn layout(&mut self) {
-        let cap = self.fwd.len() - 1;
+        let cap = self.fwd.len() - 1 - JUNCTION_GROUP;
         let exact =
             self.params.tract_length_cm / 100.0 * self.rate_hz / self.params.speed_of_sound_m_per_s;
         let n = (exact.floor() as usize).clamp(2, cap);
         self.n = n;
         self.frac = (exact - n as f64).clamp(0.0, 1.0);
+        // The junctions beyond the last section scatter nothing (see `step`).
+        self.k[n..].fill(0.0);
+        self.t[n..].fill(0.0);
         self.lay_sections();
         self.mix_target();
         self.gliding = true;
@@ -560,9 +599,9 @@ impl Tube {
         let coefficients = self.k[1..n].iter_mut().zip(&mut self.t[1..n]);
         let g = self.loss_gain;
         for ((k, t), (&a, &b)) in coefficients.zip(pairs) {
-            let s = a + b;
-            *k = g * ((a - b) / s);
-            *t = g * (2.0 * (a * b).sqrt() / s);
+            let (kj, tj) = junction(a, b, g);
+            *k = kj as f32;
+            *t = tj as f32;
         }
         let rho_c =
             self.params.radiation.air_density_kg_per_m3 * self.params.speed_of_sound_m_per_s;
@@ -582,11 +621,15 @@ impl Tube {
 
 impl Tube {
     /// Its present coefficients, for the frequency-domain model of `tract::response`.
-    pub(crate) fn view(&self) -> TubeView<'_> {
+    pub(crate) fn view(&self) -> TubeView {
         let n = self.n;
+        let (mut k, mut t) = (vec![0.0; n], vec![0.0; n]);
+        for j in 1..n {
+            (k[j], t[j]) = junction(self.area[j - 1], self.area[j], self.loss_gain);
+        }
         TubeView {
-            k: &self.k[..n],
-            t: &self.t[..n],
+            k,
+            t,
             frac: self.frac,
             loss_gain: self.loss_gain,
             glottal_reflection: self.params.glottal_reflection,
@@ -604,6 +647,14 @@ impl Tube {
                 .map_or_else(Vec::new, |d| d.impulse_response().collect()),
         }
     }
+}
+
+/// Reflection and transmission of the junction from a section of area `a` to one of area
+/// `b`, each times the per-step loss gain `g`.
+#[inline]
+fn junction(a: f64, b: f64, g: f64) -> (f64, f64) {
+    let s = a + b;
+    (g * ((a - b) / s), g * (2.0 * (a * b).sqrt() / s))
 }
 
 fn check_shape(shape: &AreaFunction) -> Result<(), TractError> {
