@@ -103,8 +103,9 @@ fn mul_add<const FMA: bool>(a: f32, b: f32, c: f32) -> f32 {
     if FMA { a.mul_add(b, c) } else { a * b + c }
 }
 
-/// The loop of [`Simd::scatter`], written so that the compiler puts it in lanes (zipped
-/// slices: no bounds checks), at whatever width the calling function is compiled for.
+/// The loop of [`Simd::scatter`], written so that the compiler puts it in lanes (every
+/// slice cut to one length first: no bounds checks in the loop), at whatever width the
+/// calling function is compiled for.
 #[inline(always)]
 fn scatter_lanes<const FMA: bool>(
     k: &[f32],
@@ -112,11 +113,14 @@ fn scatter_lanes<const FMA: bool>(
     (from_left, from_right): (&[f32], &[f32]),
     (to_right, to_left): (&mut [f32], &mut [f32]),
 ) {
-    let waves_in = from_left.iter().zip(from_right);
-    let waves_out = to_right.iter_mut().zip(to_left.iter_mut());
-    for (((right, left), (&f, &b)), (&kj, &tj)) in waves_out.zip(waves_in).zip(k.iter().zip(t)) {
-        *right = mul_add::<FMA>(tj, f, -(kj * b));
-        *left = mul_add::<FMA>(kj, f, tj * b);
+    let m = k.len().min(t.len()).min(from_left.len()).min(from_right.len());
+    let m = m.min(to_right.len()).min(to_left.len());
+    let (k, t, from_left, from_right) = (&k[..m], &t[..m], &from_left[..m], &from_right[..m]);
+    let (to_right, to_left) = (&mut to_right[..m], &mut to_left[..m]);
+    for j in 0..m {
+        let (f, b, kj, tj) = (from_left[j], from_right[j], k[j], t[j]);
+        to_right[j] = mul_add::<FMA>(tj, f, -(kj * b));
+        to_left[j] = mul_add::<FMA>(kj, f, tj * b);
     }
 }
 
