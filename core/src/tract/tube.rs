@@ -593,15 +593,21 @@ impl Tube {
 
     fn update_coefficients(&mut self) {
         let n = self.n;
-        // Junction j joins sections j − 1 and j; zipped slices, so that the loop runs in
-        // SIMD lanes while a shape glides (it runs on every internal step then).
-        let pairs = self.area[..n - 1].iter().zip(&self.area[1..n]);
-        let coefficients = self.k[1..n].iter_mut().zip(&mut self.t[1..n]);
-        let g = self.loss_gain;
-        for ((k, t), (&a, &b)) in coefficients.zip(pairs) {
-            let (kj, tj) = junction(a, b, g);
-            *k = kj as f32;
-            *t = tj as f32;
+        // Junction j joins sections j − 1 and j. In f32, with one division (the gain over
+        // the sum) and one square root per junction, and every slice cut to one length
+        // first so that the loop runs in lanes: a gliding shape recomputes the junctions on
+        // every host sample. (An AVX2 build of this loop, run-time dispatched as the
+        // scattering is, measured slower than this SSE2 one: 677 against 447 ns per sample
+        // in `blocks -- automation`.) `view` computes the same in f64.
+        let m = n - 1;
+        let (left, right) = (&self.area[..m], &self.area[1..n]);
+        let (k, t) = (&mut self.k[1..n], &mut self.t[1..n]);
+        let g = self.loss_gain as f32;
+        for j in 0..m {
+            let (a, b) = (left[j] as f32, right[j] as f32);
+            let gain = g / (a + b);
+            k[j] = (a - b) * gain;
+            t[j] = 2.0 * (a * b).sqrt() * gain;
         }
         let rho_c =
             self.params.radiation.air_density_kg_per_m3 * self.params.speed_of_sound_m_per_s;
