@@ -1,6 +1,8 @@
 //! One voice for an instruction count: `valgrind --tool=callgrind` of
-//! `target/release/examples/instructions MODE SECONDS` (MODE `still`, or `automated`: the
-//! stiffness K moved on every 128-sample block, as a host's automation moves it). The
+//! `target/release/examples/instructions MODE SECONDS` (MODE `still`; `automated`: the
+//! stiffness K moved on every 128-sample block, as a host's automation moves it; or
+//! `tract`: the vowel morph and the tract length moved on every block, as in `blocks --
+//! automation`). The
 //! difference between two lengths, divided by the samples between them, is the cost per
 //! output sample without the set-up (BENCHMARKS.md).
 
@@ -14,11 +16,12 @@ fn main() {
     let mut args = std::env::args().skip(1);
     let mode = args.next().unwrap_or_else(|| "still".into());
     let seconds: f64 = args.next().and_then(|s| s.parse().ok()).unwrap_or(1.0);
-    let automated = match mode.as_str() {
-        "still" => false,
-        "automated" => true,
+    let (automated, tract) = match mode.as_str() {
+        "still" => (false, false),
+        "automated" => (true, false),
+        "tract" => (false, true),
         other => {
-            eprintln!("instructions: MODE is `still` or `automated`, not `{other}`");
+            eprintln!("instructions: MODE is `still`, `automated` or `tract`, not `{other}`");
             std::process::exit(2);
         }
     };
@@ -30,6 +33,13 @@ fn main() {
         if automated {
             let mut p = *e.patch();
             p.glottis.k_n_per_m = 80.0 + 20.0 * (b as f64 * 0.01).sin();
+            e.set_patch(&p);
+        }
+        if tract {
+            let mut p = *e.patch();
+            let phase = (b as f64 / 64.0 * core::f64::consts::PI).sin();
+            p.morph = 0.5 + 0.5 * phase;
+            p.tract_length_cm = 17.0 + 2.0 * phase;
             e.set_patch(&p);
         }
         e.process(&mut buf);

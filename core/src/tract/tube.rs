@@ -157,6 +157,8 @@ pub struct Tube {
     fwd_next: Vec<f32>,
     bwd_next: Vec<f32>,
     area: Vec<f64>,
+    /// `area` rounded to f32, for the junction loop.
+    area_f32: Vec<f32>,
     target: Vec<f64>,
     /// The areas of `shape_a` and of `shape_b` over each section of the current layout
     /// (the exponential of the mean log area, see [`mean_section_log_area`]): computed
@@ -216,6 +218,7 @@ impl Tube {
             fwd_next: waves(),
             bwd_next: waves(),
             area: zeros(),
+            area_f32: waves(),
             target: zeros(),
             sections_a: zeros(),
             sections_b: zeros(),
@@ -571,14 +574,12 @@ impl Tube {
         let n = self.n;
         let b = self.beta;
         let mut moving = false;
+        // Without branches, so that the loop runs in lanes.
         for (a, &t) in self.area[..n].iter_mut().zip(&self.target[..n]) {
             let d = t - *a;
-            if d.abs() > 1e-7 * t {
-                *a += b * d;
-                moving = true;
-            } else {
-                *a = t;
-            }
+            let far = d.abs() > 1e-7 * t;
+            *a = if far { *a + b * d } else { t };
+            moving |= far;
         }
         let d = self.lip_target - self.lip_area;
         if d.abs() > 1e-7 * self.lip_target {
@@ -599,12 +600,15 @@ impl Tube {
         // every host sample. (An AVX2 build of this loop, run-time dispatched as the
         // scattering is, measured slower than this SSE2 one: 677 against 447 ns per sample
         // in `blocks -- automation`.) `view` computes the same in f64.
+        for (a32, &a) in self.area_f32[..n].iter_mut().zip(&self.area[..n]) {
+            *a32 = a as f32;
+        }
         let m = n - 1;
-        let (left, right) = (&self.area[..m], &self.area[1..n]);
+        let (left, right) = (&self.area_f32[..m], &self.area_f32[1..n]);
         let (k, t) = (&mut self.k[1..n], &mut self.t[1..n]);
         let g = self.loss_gain as f32;
         for j in 0..m {
-            let (a, b) = (left[j] as f32, right[j] as f32);
+            let (a, b) = (left[j], right[j]);
             let gain = g / (a + b);
             k[j] = (a - b) * gain;
             t[j] = 2.0 * (a * b).sqrt() * gain;
