@@ -418,7 +418,7 @@ fn check_golden(kind: TractKind) {
 /// it) sing the same: over 0.3 s of the glottal flow through /ɑ/ at 44.1 and 48 kHz their
 /// outputs differ by at least 85 dB less than the signal, and the level by less than
 /// 0.001 dB. What differs is f32's rounding, which the FMA's single rounding changes:
-/// measured −96 dB, as far as the f32 tube lies from the f64 one (`golden_tube`, −97 dB).
+/// measured −95 to −96 dB, as far as the f32 tube lies from the f64 one (`golden_tube`, −99 dB).
 #[test]
 fn both_simd_paths_of_the_tube_sing_the_same() {
     use fulcrum_core::dsp::Simd;

@@ -462,8 +462,10 @@ impl Tube {
     /// The waves and the junctions run in f32, eight junctions at a time with AVX2 (four
     /// with SSE2, see [`Simd`]); the glottal end, the lips and the radiation, one value
     /// each per step, stay f64. f32's rounding, 6e−8 of each wave per junction, stays far
-    /// below the sound: the tube's formants, level and output agree with an f64 tube to
-    /// within the bounds `core/tests/vowels.rs` measures (`the_f32_tube_sings_what_an_f64_tube_sings`).
+    /// below the sound: the output differs from the f64 tube's golden render by about
+    /// 99 dB less than the signal (`golden_tube` in `core/tests/vowels.rs`), and the
+    /// resonances of the impulse response match the f64 frequency-domain model within
+    /// 1e−4 (`offline::tube_response`).
     #[inline]
     fn step(&mut self, u: f64) -> f64 {
         let n = self.n;
