@@ -2,6 +2,7 @@
 //! equal length, in power-normalised waves. See the module docs of [`crate::tract`] for
 //! how it stays independent of the sample rate.
 
+use super::coupling::GlottalEnd;
 use super::radiation::{Differentiator, LipModel, LipReflection, Radiation};
 use super::{SMOOTHING_TIME_S, TractError, check_rate, smoothing_coefficient};
 use crate::dsp::{Decimator, Simd};
@@ -189,6 +190,8 @@ pub struct Tube {
     decimator: Option<Decimator>,
     /// Which compiled version of the junction loop runs.
     simd: Simd,
+    /// The glottal end when the glottis hears the tract (see [`Tube::set_coupled`]).
+    glottal_end: GlottalEnd,
 }
 
 impl Tube {
@@ -241,6 +244,7 @@ impl Tube {
             u_prev: 0.0,
             decimator: (factor > 1).then(|| Decimator::new(factor)),
             simd: Simd::detect(),
+            glottal_end: GlottalEnd::default(),
         };
         tube.shape_a.extend_from_slice(&shape.areas_m2);
         tube.shape_b.extend_from_slice(&shape.areas_m2);
@@ -288,6 +292,7 @@ impl Tube {
             AreaFunction { source: "", section_length_m: 0.01, areas_m2: self.shape_a.clone() };
         let (b, x) = (self.shape_b.clone(), self.morph);
         let mut tube = Self::new(fs_hz, self.params, &shape)?;
+        tube.set_coupled(self.glottal_end.coupled);
         tube.shape_b.clear();
         tube.shape_b.extend_from_slice(&b);
         tube.morph = x;
@@ -367,6 +372,7 @@ impl Tube {
         if let Some(d) = &mut self.decimator {
             d.clear();
         }
+        self.glottal_end.reset();
         self.snap();
     }
 
@@ -470,7 +476,7 @@ impl Tube {
     fn step(&mut self, u: f64) -> f64 {
         let n = self.n;
         let g = self.loss_gain;
-        self.fwd_next[0] = self.glottal_end(f64::from(self.bwd[0]), u) as f32;
+        self.fwd_next[0] = self.step_glottal_end(f64::from(self.bwd[0]), u) as f32;
         // Junction j (between sections j − 1 and j) scatters the wave arriving from the
         // left, fwd[j − 1], and the one arriving from the right, bwd[j]. The loop runs
         // over whole groups of junctions, so that no lane is left to a scalar remainder:
@@ -504,13 +510,18 @@ impl Tube {
     /// The extra `frac` of a section at the glottis end is a linearly interpolated delay
     /// each way between the glottis and the first junction; at the glottis the arriving
     /// wave reflects with the glottal reflection and the flow is injected
-    /// (`p⁺ = r·p⁻ + Z0·(1 + r)/2·U`, see [`Self::update_coefficients`]).
+    /// (`p⁺ = r·p⁻ + Z0·(1 + r)/2·U`, see [`Self::update_coefficients`]), or, coupled, the
+    /// glottal end solves the flow from the arriving wave ([`Self::set_coupled`]).
     #[inline]
-    fn glottal_end(&mut self, arriving_section: f64, u: f64) -> f64 {
+    fn step_glottal_end(&mut self, arriving_section: f64, u: f64) -> f64 {
         let phi = self.frac;
         let arriving_glottis = (1.0 - phi) * arriving_section + phi * self.glottis_in_prev;
         self.glottis_in_prev = arriving_section;
-        let leaving = self.params.glottal_reflection * arriving_glottis + self.inject * u;
+        let leaving = if self.glottal_end.coupled {
+            self.glottal_end.leaving(arriving_glottis, u)
+        } else {
+            self.params.glottal_reflection * arriving_glottis + self.inject * u
+        };
         let entering = self.loss_gain * ((1.0 - phi) * leaving + phi * self.glottis_out_prev);
         self.glottis_out_prev = leaving;
         entering
@@ -527,6 +538,7 @@ impl Tube {
         // The junctions beyond the last section scatter nothing (see `step`).
         self.k[n..].fill(0.0);
         self.t[n..].fill(0.0);
+        self.loss_gain = self.loss_gain_now();
         self.lay_sections();
         self.mix_target();
         self.gliding = true;
@@ -620,6 +632,7 @@ impl Tube {
         // A flow source in parallel with the glottal impedance: p⁺ = r·p⁻ + Z0·(1 + r)/2·U,
         // in waves normalised by √Z0.
         let z_first = rho_c / self.area[0];
+        self.glottal_end.set_impedance(z_first);
         self.inject = z_first.sqrt() * (1.0 + self.params.glottal_reflection) / 2.0;
         self.inv_sqrt_z_last = 1.0 / (rho_c / self.area[n - 1]).sqrt();
         self.lips.set(
@@ -628,6 +641,71 @@ impl Tube {
             self.rate_hz,
             self.params.speed_of_sound_m_per_s,
         );
+    }
+}
+
+/// Smallest glottal reflection whose loss the coupled tube moves to its walls (see
+/// [`Tube::set_coupled`]): below it the bandwidth `−ln(r)·c/(2πL)` grows without bound.
+const MIN_COUPLED_REFLECTION: f64 = 0.05;
+
+impl Tube {
+    /// Couples the glottal end to the glottis (see `tract::coupling`): instead of a flow
+    /// source behind the constant glottal reflection, each step takes the flow eq. (13)
+    /// would give into free air (`U0`, with the pressure of
+    /// [`set_subglottal_pressure`](Self::set_subglottal_pressure)) and lets through the
+    /// flow the transglottal pressure drives, Titze's (2008) wave-reflection form; a
+    /// closed glottis reflects fully.
+    ///
+    /// The loss that the constant reflection stood for, `−ln(r)·c/(2πL)` of bandwidth on
+    /// every resonance (53 Hz at r = 0.85 and 17 cm), becomes a propagation loss of the
+    /// walls: with the glottis closed the formants then keep the bandwidths of the
+    /// uncoupled tube (and a released note's ring dies away as fast), and while it is open
+    /// the glottis adds its own, varying loss on top, as in a real voice.
+    pub fn set_coupled(&mut self, coupled: bool) {
+        if coupled != self.glottal_end.coupled {
+            self.glottal_end.coupled = coupled;
+            self.loss_gain = self.loss_gain_now();
+            self.update_coefficients();
+        }
+    }
+
+    /// Whether the glottal end is coupled ([`set_coupled`](Self::set_coupled)).
+    pub const fn coupled(&self) -> bool {
+        self.glottal_end.coupled
+    }
+
+    /// The subglottal pressure Ps of the coupled flow for the steps to come, Pa (no
+    /// effect uncoupled).
+    #[inline]
+    pub fn set_subglottal_pressure(&mut self, ps_pa: f64) {
+        self.glottal_end.set_subglottal_pressure(ps_pa);
+    }
+
+    /// The pressure just above the glottis after the latest step, `2·p⁻ + Z1·U`, Pa:
+    /// what the coupled glottis feels (0 uncoupled, where the glottis is the paper's,
+    /// opening into free air).
+    pub const fn supraglottal_pressure_pa(&self) -> f64 {
+        if self.glottal_end.coupled { self.glottal_end.supra_pa } else { 0.0 }
+    }
+
+    /// The flow through the glottis of the latest step, m³/s (coupled; 0 uncoupled,
+    /// whose flow is the source's).
+    pub const fn coupled_flow_m3_per_s(&self) -> f64 {
+        if self.glottal_end.coupled { self.glottal_end.flow_m3_per_s } else { 0.0 }
+    }
+
+    /// The per-step loss gain: the walls' bandwidth, and when coupled the glottal
+    /// reflection's (see [`set_coupled`](Self::set_coupled)).
+    fn loss_gain_now(&self) -> f64 {
+        let p = &self.params;
+        let glottal_hz = if self.glottal_end.coupled {
+            let r = p.glottal_reflection.max(MIN_COUPLED_REFLECTION);
+            -r.ln() * p.speed_of_sound_m_per_s
+                / (2.0 * core::f64::consts::PI * p.tract_length_cm / 100.0)
+        } else {
+            0.0
+        };
+        (-core::f64::consts::PI * (p.loss_bandwidth_hz + glottal_hz) / self.rate_hz).exp()
     }
 }
 
