@@ -5,7 +5,7 @@
 use super::coupling::GlottalEnd;
 use super::radiation::{Differentiator, LipModel, LipReflection, Radiation};
 use super::{SMOOTHING_TIME_S, TractError, check_rate, smoothing_coefficient};
-use crate::dsp::Decimator;
+use crate::dsp::{Decimator, Simd};
 use crate::vowel::{AreaFunction, mean_section_log_area};
 
 /// Speed of sound in the warm, humid air of the tract, m/s: 35 000 cm/s, the value
@@ -21,10 +21,11 @@ const _: () = assert!(DEFAULT_TRACT_LENGTH_CM == crate::voice_type::TRACT_LENGTH
 
 /// What the frequency-domain model reads from a [`Tube`] (`offline::tube_response`): its coefficients as they are.
 #[derive(Clone, Debug)]
-pub(crate) struct TubeView<'a> {
-    /// Reflection and transmission of junctions 1..n (index 0 unused), loss included.
-    pub k: &'a [f64],
-    pub t: &'a [f64],
+pub(crate) struct TubeView {
+    /// Reflection and transmission of junctions 1..n (index 0 unused), loss included, in
+    /// f64 from the areas (the time-domain tube rounds them to f32).
+    pub k: Vec<f64>,
+    pub t: Vec<f64>,
     /// Fraction of a section added at the glottis end.
     pub frac: f64,
     /// Per-step loss gain.
@@ -66,6 +67,10 @@ pub const DEFAULT_LOSS_BANDWIDTH_HZ: f64 = 10.0;
 pub const MIN_INTERNAL_RATE_HZ: f64 = 80_000.0;
 
 pub use crate::vowel::MAX_SHAPE_SECTIONS;
+
+/// Junctions scattered per group of SIMD lanes: eight f32 lanes of AVX2, two groups of
+/// four of SSE2.
+const JUNCTION_GROUP: usize = 8;
 
 /// The tube's physical parameters.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -143,15 +148,18 @@ pub struct Tube {
     /// Active sections; the first one is `1 + frac` sections long.
     n: usize,
     frac: f64,
-    /// Right-going wave arriving at the lip end of each section.
-    fwd: Vec<f64>,
+    /// Right-going wave arriving at the lip end of each section. The waves and the
+    /// junctions' coefficients are f32 (see [`Tube::step`]).
+    fwd: Vec<f32>,
     /// Left-going wave arriving at the glottis end of each section.
-    bwd: Vec<f64>,
+    bwd: Vec<f32>,
     /// The next step's `fwd` and `bwd`: every junction reads only the previous step's
     /// waves, so writing the new ones apart lets the junctions run in SIMD lanes.
-    fwd_next: Vec<f64>,
-    bwd_next: Vec<f64>,
+    fwd_next: Vec<f32>,
+    bwd_next: Vec<f32>,
     area: Vec<f64>,
+    /// `area` rounded to f32, for the junction loop.
+    area_f32: Vec<f32>,
     target: Vec<f64>,
     /// The areas of `shape_a` and of `shape_b` over each section of the current layout
     /// (the exponential of the mean log area, see [`mean_section_log_area`]): computed
@@ -161,8 +169,8 @@ pub struct Tube {
     /// Reflection `k[j]` and transmission `t[j]` of the junction between sections
     /// `j − 1` and `j` (index 0 unused), each times the per-step loss gain, so that a
     /// junction is four multiplications and two additions.
-    k: Vec<f64>,
-    t: Vec<f64>,
+    k: Vec<f32>,
+    t: Vec<f32>,
     lip_area: f64,
     lip_target: f64,
     gliding: bool,
@@ -180,6 +188,8 @@ pub struct Tube {
     radiate: Differentiator,
     u_prev: f64,
     decimator: Option<Decimator>,
+    /// Which compiled version of the junction loop runs.
+    simd: Simd,
     /// The glottal end when the glottis hears the tract (see [`Tube::set_coupled`]).
     glottal_end: GlottalEnd,
 }
@@ -196,6 +206,8 @@ impl Tube {
             .ceil() as usize
             + 2;
         let zeros = || vec![0.0; capacity];
+        // The junction loop runs over whole groups of `JUNCTION_GROUP` (see `step`).
+        let waves = || vec![0.0f32; capacity + JUNCTION_GROUP];
         let shape_buf = || Vec::with_capacity(MAX_SHAPE_SECTIONS);
         let mut tube = Self {
             params,
@@ -204,16 +216,17 @@ impl Tube {
             rate_hz,
             n: 2,
             frac: 0.0,
-            fwd: zeros(),
-            bwd: zeros(),
-            fwd_next: zeros(),
-            bwd_next: zeros(),
+            fwd: waves(),
+            bwd: waves(),
+            fwd_next: waves(),
+            bwd_next: waves(),
             area: zeros(),
+            area_f32: waves(),
             target: zeros(),
             sections_a: zeros(),
             sections_b: zeros(),
-            k: zeros(),
-            t: zeros(),
+            k: waves(),
+            t: waves(),
             lip_area: 0.0,
             lip_target: 0.0,
             gliding: false,
@@ -230,6 +243,7 @@ impl Tube {
             radiate: Differentiator::new(params.radiation, rate_hz),
             u_prev: 0.0,
             decimator: (factor > 1).then(|| Decimator::new(factor)),
+            simd: Simd::detect(),
             glottal_end: GlottalEnd::default(),
         };
         tube.shape_a.extend_from_slice(&shape.areas_m2);
@@ -362,6 +376,15 @@ impl Tube {
         self.snap();
     }
 
+    /// Runs the junctions and the decimator on `simd` instead of the path
+    /// [`Simd::detect`] chose at construction (to compare the paths).
+    pub fn set_simd(&mut self, simd: Simd) {
+        self.simd = simd;
+        if let Some(d) = &mut self.decimator {
+            d.set_simd(simd);
+        }
+    }
+
     /// The multiple of the host rate the tube runs at: [`tick_at_internal_rate`]
     /// (Self::tick_at_internal_rate) takes this many flow samples per host sample.
     pub const fn internal_factor(&self) -> usize {
@@ -441,58 +464,80 @@ impl Tube {
     }
 
     /// One step at the internal rate.
+    ///
+    /// The waves and the junctions run in f32, eight junctions at a time with AVX2 (four
+    /// with SSE2, see [`Simd`]); the glottal end, the lips and the radiation, one value
+    /// each per step, stay f64. f32's rounding, 6e−8 of each wave per junction, stays far
+    /// below the sound: the output differs from the f64 tube's golden render by about
+    /// 99 dB less than the signal (`golden_tube` in `core/tests/vowels.rs`), and the
+    /// resonances of the impulse response match the f64 frequency-domain model within
+    /// 1e−4 (`offline::tube_response`).
     #[inline]
     fn step(&mut self, u: f64) -> f64 {
         let n = self.n;
         let g = self.loss_gain;
-        let rg = self.params.glottal_reflection;
-        let (fwd, bwd) = (&self.fwd[..n], &self.bwd[..n]);
-        let (fwd_next, bwd_next) = (&mut self.fwd_next[..n], &mut self.bwd_next[..n]);
-        // The extra `frac` of a section at the glottis end: a linearly interpolated delay
-        // each way between the glottis and the first junction.
-        let phi = self.frac;
-        let arriving_glottis = (1.0 - phi) * bwd[0] + phi * self.glottis_in_prev;
-        self.glottis_in_prev = bwd[0];
-        let leaving = if self.glottal_end.coupled {
-            self.glottal_end.leaving(arriving_glottis, u)
-        } else {
-            rg * arriving_glottis + self.inject * u
-        };
-        fwd_next[0] = g * ((1.0 - phi) * leaving + phi * self.glottis_out_prev);
-        self.glottis_out_prev = leaving;
+        self.fwd_next[0] = self.step_glottal_end(f64::from(self.bwd[0]), u) as f32;
         // Junction j (between sections j − 1 and j) scatters the wave arriving from the
-        // left, fwd[j − 1], and the one arriving from the right, bwd[j].
-        let (k, t) = (&self.k[1..n], &self.t[1..n]);
-        let (from_left, from_right) = (&fwd[..n - 1], &bwd[1..n]);
-        let (to_right, to_left) = (&mut fwd_next[1..n], &mut bwd_next[..n - 1]);
-        // Zipped, so that the loop has no bounds checks and vectorises.
-        let waves_in = from_left.iter().zip(from_right);
-        let waves_out = to_right.iter_mut().zip(to_left.iter_mut());
-        for (((right, left), (&f, &b)), (&kj, &tj)) in waves_out.zip(waves_in).zip(k.iter().zip(t))
-        {
-            *right = tj * f - kj * b;
-            *left = kj * f + tj * b;
-        }
-        let arriving = fwd[n - 1];
+        // left, fwd[j − 1], and the one arriving from the right, bwd[j]. The loop runs
+        // over whole groups of junctions, so that no lane is left to a scalar remainder:
+        // the junctions from n on have k = t = 0 (`layout`) and write zeros beyond the
+        // active sections, and into bwd[n − 1], which the lips overwrite below.
+        let m = (n - 1).div_ceil(JUNCTION_GROUP) * JUNCTION_GROUP;
+        let (fwd, bwd) = (&self.fwd, &self.bwd);
+        let (fwd_next, bwd_next) = (&mut self.fwd_next, &mut self.bwd_next);
+        self.simd.scatter(
+            &self.k[1..=m],
+            &self.t[1..=m],
+            (&fwd[..m], &bwd[1..=m]),
+            (&mut fwd_next[1..=m], &mut bwd_next[..m]),
+        );
+        let arriving = f64::from(fwd[n - 1]);
         let reflected = match self.params.lips {
             LipModel::Open => -arriving,
             LipModel::Radiation => self.lips.tick(arriving),
         };
-        bwd_next[n - 1] = g * reflected;
+        bwd_next[n - 1] = (g * reflected) as f32;
         core::mem::swap(&mut self.fwd, &mut self.fwd_next);
         core::mem::swap(&mut self.bwd, &mut self.bwd_next);
         let u_lips = (arriving - reflected) * self.inv_sqrt_z_last;
         self.radiate.tick(u_lips)
     }
 
+    /// The glottal end of one internal step: from the wave arriving at the first
+    /// junction's glottis side (`bwd[0]` of the previous step) and the glottal flow `u`,
+    /// the wave that enters section 0 at this step (`fwd_next[0]`).
+    ///
+    /// The extra `frac` of a section at the glottis end is a linearly interpolated delay
+    /// each way between the glottis and the first junction; at the glottis the arriving
+    /// wave reflects with the glottal reflection and the flow is injected
+    /// (`p⁺ = r·p⁻ + Z0·(1 + r)/2·U`, see [`Self::update_coefficients`]), or, coupled, the
+    /// glottal end solves the flow from the arriving wave ([`Self::set_coupled`]).
+    #[inline]
+    fn step_glottal_end(&mut self, arriving_section: f64, u: f64) -> f64 {
+        let phi = self.frac;
+        let arriving_glottis = (1.0 - phi) * arriving_section + phi * self.glottis_in_prev;
+        self.glottis_in_prev = arriving_section;
+        let leaving = if self.glottal_end.coupled {
+            self.glottal_end.leaving(arriving_glottis, u)
+        } else {
+            self.params.glottal_reflection * arriving_glottis + self.inject * u
+        };
+        let entering = self.loss_gain * ((1.0 - phi) * leaving + phi * self.glottis_out_prev);
+        self.glottis_out_prev = leaving;
+        entering
+    }
+
     /// Sections for the current length and rate.
     fn layout(&mut self) {
-        let cap = self.fwd.len() - 1;
+        let cap = self.fwd.len() - 1 - JUNCTION_GROUP;
         let exact =
             self.params.tract_length_cm / 100.0 * self.rate_hz / self.params.speed_of_sound_m_per_s;
         let n = (exact.floor() as usize).clamp(2, cap);
         self.n = n;
         self.frac = (exact - n as f64).clamp(0.0, 1.0);
+        // The junctions beyond the last section scatter nothing (see `step`).
+        self.k[n..].fill(0.0);
+        self.t[n..].fill(0.0);
         self.loss_gain = self.loss_gain_now();
         self.lay_sections();
         self.mix_target();
@@ -543,14 +588,12 @@ impl Tube {
         let n = self.n;
         let b = self.beta;
         let mut moving = false;
+        // Without branches, so that the loop runs in lanes.
         for (a, &t) in self.area[..n].iter_mut().zip(&self.target[..n]) {
             let d = t - *a;
-            if d.abs() > 1e-7 * t {
-                *a += b * d;
-                moving = true;
-            } else {
-                *a = t;
-            }
+            let far = d.abs() > 1e-7 * t;
+            *a = if far { *a + b * d } else { t };
+            moving |= far;
         }
         let d = self.lip_target - self.lip_area;
         if d.abs() > 1e-7 * self.lip_target {
@@ -565,15 +608,24 @@ impl Tube {
 
     fn update_coefficients(&mut self) {
         let n = self.n;
-        // Junction j joins sections j − 1 and j; zipped slices, so that the loop runs in
-        // SIMD lanes while a shape glides (it runs on every internal step then).
-        let pairs = self.area[..n - 1].iter().zip(&self.area[1..n]);
-        let coefficients = self.k[1..n].iter_mut().zip(&mut self.t[1..n]);
-        let g = self.loss_gain;
-        for ((k, t), (&a, &b)) in coefficients.zip(pairs) {
-            let s = a + b;
-            *k = g * ((a - b) / s);
-            *t = g * (2.0 * (a * b).sqrt() / s);
+        // Junction j joins sections j − 1 and j. In f32, with one division (the gain over
+        // the sum) and one square root per junction, and every slice cut to one length
+        // first so that the loop runs in lanes: a gliding shape recomputes the junctions on
+        // every host sample. (An AVX2 build of this loop, run-time dispatched as the
+        // scattering is, measured slower than this SSE2 one: 677 against 447 ns per sample
+        // in `blocks -- automation`.) `view` computes the same in f64.
+        for (a32, &a) in self.area_f32[..n].iter_mut().zip(&self.area[..n]) {
+            *a32 = a as f32;
+        }
+        let m = n - 1;
+        let (left, right) = (&self.area_f32[..m], &self.area_f32[1..n]);
+        let (k, t) = (&mut self.k[1..n], &mut self.t[1..n]);
+        let g = self.loss_gain as f32;
+        for j in 0..m {
+            let (a, b) = (left[j], right[j]);
+            let gain = g / (a + b);
+            k[j] = (a - b) * gain;
+            t[j] = 2.0 * (a * b).sqrt() * gain;
         }
         let rho_c =
             self.params.radiation.air_density_kg_per_m3 * self.params.speed_of_sound_m_per_s;
@@ -659,11 +711,15 @@ impl Tube {
 
 impl Tube {
     /// Its present coefficients, for the frequency-domain model of `tract::response`.
-    pub(crate) fn view(&self) -> TubeView<'_> {
+    pub(crate) fn view(&self) -> TubeView {
         let n = self.n;
+        let (mut k, mut t) = (vec![0.0; n], vec![0.0; n]);
+        for j in 1..n {
+            (k[j], t[j]) = junction(self.area[j - 1], self.area[j], self.loss_gain);
+        }
         TubeView {
-            k: &self.k[..n],
-            t: &self.t[..n],
+            k,
+            t,
             frac: self.frac,
             loss_gain: self.loss_gain,
             glottal_reflection: self.params.glottal_reflection,
@@ -681,6 +737,14 @@ impl Tube {
                 .map_or_else(Vec::new, |d| d.impulse_response().collect()),
         }
     }
+}
+
+/// Reflection and transmission of the junction from a section of area `a` to one of area
+/// `b`, each times the per-step loss gain `g`.
+#[inline]
+fn junction(a: f64, b: f64, g: f64) -> (f64, f64) {
+    let s = a + b;
+    (g * ((a - b) / s), g * (2.0 * (a * b).sqrt() / s))
 }
 
 fn check_shape(shape: &AreaFunction) -> Result<(), TractError> {
