@@ -99,6 +99,16 @@ impl Lines {
         self.b_per_s - drive_per_s
     }
 
+    /// The open branches' A1 − A2 at (X1, Ẋ1), m², and its rate at an acceleration
+    /// `a_m_per_s2`, m²/s: where it changes sign, eq. (12) switches between the convergent
+    /// and the divergent glottis, and its force has a corner.
+    #[inline(always)]
+    pub(crate) fn convergence_m2(&self, x1_m: f64, v_m_per_s: f64, a_m_per_s2: f64) -> (f64, f64) {
+        let slope = self.a1_x_m - self.a2_x_m;
+        let d = slope * x1_m - self.a2_v_m_s * v_m_per_s + (self.a1_0_m2 - self.a2_0_m2);
+        (d, slope * v_m_per_s - self.a2_v_m_s * a_m_per_s2)
+    }
+
     /// Ẍ1 at (X1, Ẋ1) with net damping `beta_per_s` (from
     /// [`damping_per_s`](Self::damping_per_s)), m/s².
     #[inline(always)]

@@ -63,6 +63,9 @@ impl fmt::Display for Model {
     }
 }
 
+/// How many switches [`Glottis::switches`] reports.
+pub const SWITCHES: usize = 3;
+
 /// The state of the glottis after one step, in SI units.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct GlottalSample {
@@ -380,6 +383,27 @@ impl Glottis {
         let v_so_far = v + h6 * (a1 + 2.0 * (a2 + a3));
         self.v_m_per_s = v_so_far + h6 * a4;
         self.observe()
+    }
+
+    /// The switches of eq. (1)'s acceleration at the current state, each as its value
+    /// and its rate (per second): where one changes sign, the acceleration is not smooth
+    /// and a Runge-Kutta step across it loses its order. They are the entry edge X1 +
+    /// X01 (eq. 5₁: the force of eq. 12 can jump there), the exit edge X2 + X02 (eq. 5₂),
+    /// and A1 − A2 of the open branches (eq. 12's convergent and divergent glottis); at
+    /// the last two the force is continuous but its slope is not.
+    #[inline]
+    pub fn switches(&self) -> [(f64, f64); SWITCHES] {
+        let (x1, v) = (self.x1_m, self.v_m_per_s);
+        let a = self.lines.acceleration(x1, v, self.lines.damping_per_s(self.drive_per_s));
+        let dx2dt = match self.model {
+            Model::Seesaw => -self.params.r * v,
+            Model::SurfaceWave => v - self.params.tau_s * a,
+        };
+        [
+            (x1 + self.params.x01_m, v),
+            (self.exit_m(x1, v) + self.params.x02_m, dx2dt),
+            self.lines.convergence_m2(x1, v, a),
+        ]
     }
 
     /// The observable quantities of the current state, without stepping.

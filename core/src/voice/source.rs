@@ -66,7 +66,7 @@
 //! length ([`VoiceSource::delay_samples`]).
 
 use crate::dsp::Decimator;
-use crate::glottis::{Contact, GlottalSample, Glottis, GlottisParams, Model, ParamId};
+use crate::glottis::{Contact, GlottalSample, Glottis, GlottisParams, Model, ParamId, SWITCHES};
 
 /// Swing of X1 per pascal of subglottal pressure that the regulated seesaw aims for, m/Pa.
 ///
@@ -111,6 +111,14 @@ const WAVE_SEED_M: f64 = 1e-4;
 /// A swing of X1 beyond this is no fold's (the widest swing aimed for is
 /// [`MAX_AMPLITUDE_M`]): the oscillator has run away and is returned to rest, m.
 const DIVERGED_M: f64 = 0.01;
+
+/// Newton's steps at most that locate a switch of the acceleration within a step (see
+/// `Fold::split_from`): from the linear guess, the third lands within 1e−9 of the step.
+const NEWTON_STEPS: usize = 3;
+
+/// How far past a located switch, as a fraction of the step, the first part of a split
+/// step ends (100 times the precision of the Newton steps).
+const SWITCH_MARGIN: f64 = 1e-7;
 
 /// The highest oversampling factor of [`Quality`].
 pub const MAX_OVERSAMPLING: usize = 8;
@@ -217,7 +225,7 @@ impl Fold {
     #[inline]
     fn step(&mut self, h_s: f64, blamp: bool) -> f64 {
         let prev = self.last;
-        let cur = self.advance_across_entry_contact(h_s);
+        let cur = self.advance_across_switches(h_s);
         let mut u = cur.u_m3_per_s;
         if blamp {
             let x02 = self.glottis.params().x02_m;
@@ -236,44 +244,72 @@ impl Fold {
         core::mem::replace(&mut self.pending_u, u)
     }
 
-    /// One RK4 step of `h_s`, split at the instant the entry edge crosses the midline
-    /// (X1 = −X01) if it does within the step.
+    /// One RK4 step of `h_s`, split at every instant within it where the acceleration of
+    /// eq. (1) is not smooth ([`Glottis::switches`]: the entry and exit edges and the
+    /// switch between the convergent and the divergent glottis).
     ///
-    /// The force of eq. (12) is discontinuous there: with the exit still closed (A2 = 0),
-    /// it jumps from 0 to S_M·Ps/kt the moment A1 opens, which happens every cycle in the
-    /// surface-wave model (its entry leads its exit). A Runge-Kutta step across a jump
-    /// of the acceleration is only first-order accurate, and its error depends on where
-    /// the jump falls between two steps: a cycle-to-cycle wobble that measured as energy
-    /// between the harmonics 48 dB below them at 880 Hz. Splitting the step at the
-    /// crossing (located by linear interpolation, then by a secant through the two
-    /// trial steps) keeps each part smooth.
+    /// A Runge-Kutta step across a jump of the acceleration is only first-order accurate,
+    /// and across a corner of it second-order, and its error depends on where the switch
+    /// falls between two steps: a cycle-to-cycle wobble with a pattern that repeats every
+    /// few cycles, heard as lines between the harmonics. The force of eq. (12) jumps at
+    /// the entry edge (with the exit still closed it goes from 0 to S_M·Ps/kt the moment
+    /// A1 opens, every cycle in the surface-wave model, whose entry leads its exit), and
+    /// it has corners at the exit edge and where A1 = A2. Each crossing is located by
+    /// linear interpolation and Newton's steps, and the step is split just past it, so
+    /// that each part is smooth and the second part's first stage already sees the new
+    /// side. Split at the entry edge alone by one secant, with the second part sometimes
+    /// starting short of it, an 880 Hz surface-wave /ɑ/ through the tuned tube at 2×
+    /// had its lines 57 dB below the harmonics (F2 on the one at 1.08 kHz); split so, 78 dB
+    /// (`aliasing_of_an_880_hz_aa_at_44_1_khz`).
     #[inline]
-    fn advance_across_entry_contact(&mut self, h_s: f64) -> GlottalSample {
-        let x01 = self.glottis.params().x01_m;
-        let (x1, v) = self.glottis.state();
-        let before = x1 + x01;
-        // Only a step that can reach the midline needs the copy to retry from.
-        if before.abs() > 2.0 * v.abs() * h_s {
-            return self.glottis.advance(h_s);
+    fn advance_across_switches(&mut self, h_s: f64) -> GlottalSample {
+        // Only a switch the step can reach needs the copy to retry from.
+        let mut near = 0u8;
+        for (i, (s, rate)) in self.glottis.switches().into_iter().enumerate() {
+            if s.abs() <= 2.0 * rate.abs() * h_s {
+                near |= 1 << i;
+            }
         }
+        if near == 0 { self.glottis.advance(h_s) } else { self.split_from(h_s, near, 0) }
+    }
+
+    /// Advances by `h_s`, split at the crossings of the switches in `near` from the
+    /// `first`-th on.
+    fn split_from(&mut self, h_s: f64, near: u8, first: usize) -> GlottalSample {
+        let Some(k) = (first..SWITCHES).find(|&i| near & (1 << i) != 0) else {
+            return self.glottis.advance(h_s);
+        };
+        let value = |g: &Glottis| g.switches()[k].0;
+        let before = value(&self.glottis);
         let start = self.glottis.clone();
-        let cur = self.glottis.advance(h_s);
-        let after = cur.x1_m + x01;
+        let cur = self.split_from(h_s, near, k + 1);
+        let after = value(&self.glottis);
         if (before > 0.0) == (after > 0.0) {
             return cur;
         }
+        // From the linear interpolation, Newton's steps on the switch's value and rate
+        // where the first part of the split step lands: the acceleration jumps at the
+        // entry edge, and the swing of Ẋ1 is that jump times the error of the instant.
         let mut d = before / (before - after);
-        // One secant refinement: where the first part of the split step actually lands.
         self.glottis = start.clone();
-        let probe = self.glottis.advance(h_s * d).x1_m + x01;
-        if probe != 0.0 {
-            let (lo, hi) = if (probe > 0.0) == (before > 0.0) { (d, 1.0) } else { (0.0, d) };
-            let (e_lo, e_hi) = if lo == 0.0 { (before, probe) } else { (probe, after) };
-            d = (lo + (hi - lo) * e_lo / (e_lo - e_hi)).clamp(0.0, 1.0);
-            self.glottis = start;
-            self.glottis.advance(h_s * d);
+        for _ in 0..NEWTON_STEPS {
+            self.split_from(h_s * d, near, k + 1);
+            let (s, rate) = self.glottis.switches()[k];
+            let step = -s / (rate * h_s);
+            self.glottis = start.clone();
+            if !step.is_finite() {
+                break;
+            }
+            d = (d + step).clamp(0.0, 1.0);
+            if step.abs() < 1e-9 {
+                break;
+            }
         }
-        self.glottis.advance(h_s * (1.0 - d))
+        // The second part must start past the switch: one that starts short of it takes
+        // its first stage's acceleration from the wrong side.
+        d = (d + SWITCH_MARGIN).min(1.0);
+        self.split_from(h_s * d, near, k + 1);
+        self.split_from(h_s * (1.0 - d), near, k + 1)
     }
 
     /// Puts the fold at rest at X1 = `x1_m` with no pressure behind it: a voice starts
