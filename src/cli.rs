@@ -123,7 +123,7 @@ pub struct RenderArgs {
     /// Voice type: man, woman, child, or a size from 0 (man) through 1 (woman) to 2
     /// (child). Sets the tract length, the vowels' targets (the tube's tuned shapes and
     /// the formant filter's formants) and the scale of the fold; --param overrides.
-    /// [default: the preset's, a man's voice with the MRI shapes].
+    /// [default: the preset's, a man's voice with the tuned shapes].
     #[arg(long, value_name = "man|woman|child|SIZE", value_parser = parse_voice)]
     pub voice: Option<VoiceType>,
     /// The tube's area functions: `tuned` to the voice's Peterson & Barney targets, or

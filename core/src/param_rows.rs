@@ -197,7 +197,7 @@ macro_rules! param_rows {
                 field: shapes: ShapeSet,
                 id: "shapes", key: "shapes", name: "Tube shapes",
                 help: "The tube's area functions: Story's MRI shapes (2008) as measured, or tuned to the voice type's Peterson & Barney (1952) formants; read when the engine is built.",
-                group: Group::Tract, unit: "", min: 0.0, max: last(SHAPES), default: 0.0,
+                group: Group::Tract, unit: "", min: 0.0, max: last(SHAPES), default: 1.0,
                 kind: Kind::Choice(SHAPES), display: plain("", 0), smoothing_s: 0.0,
                 per_note: false, host: false, since: V0_2,
             }

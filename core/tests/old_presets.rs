@@ -1,9 +1,10 @@
 //! Preset files written by Fulcrum 0.1 (format 1: `core/tests/data/presets/`, one written
-//! by its `preset::to_text`, one of its factory files) load as the patches they were.
+//! by its `preset::to_text`, one of its factory files) load as the patches they were,
+//! with the MRI shapes of the tube that were the default then.
 
 use fulcrum_core::glottis::{Contact, GlottisParams, Model};
 use fulcrum_core::offline::preset;
-use fulcrum_core::tract::TractKind;
+use fulcrum_core::tract::{ShapeSet, TractKind};
 use fulcrum_core::voice::{Drive, Patch, Quality, VoiceMode};
 use fulcrum_core::vowel::Vowel;
 
@@ -47,6 +48,8 @@ fn a_preset_written_by_0_1_loads_as_the_patch_it_was() {
         mode: VoiceMode::Legato,
         drone: false,
         gain_db: -3.5,
+        // Written while the MRI shapes were the default.
+        shapes: ShapeSet::Mri,
         ..Patch::default()
     };
     assert_eq!(load("written-by-0.1.fulcrum"), want);

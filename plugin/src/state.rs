@@ -9,16 +9,19 @@
 //!   integer parameters now, stored by index, and the ids are looked up in the table.
 //! - A parameter a state lacks (added since it was saved) takes its default, rather than
 //!   keeping whatever the plugin had before the load.
+//! - A state without the tube's shapes was saved while the MRI shapes were the default:
+//!   it keeps them.
 
 use std::collections::BTreeMap;
 
 use fulcrum_core::offline::preset;
 use fulcrum_core::params::{Kind, Param, ParamInfo};
+use fulcrum_core::tract::ShapeSet;
 use fulcrum_core::voice::Patch;
 use nice_plug::plugin::ParamValue;
 use nice_plug::prelude::nice_warn;
 
-use crate::params::shown;
+use crate::params::{SHAPES_FIELD, shown};
 
 /// The value nice-plug stores for a row's `value` (in the row's units).
 pub fn stored(info: &ParamInfo, value: f64) -> ParamValue {
@@ -85,6 +88,13 @@ pub fn upgrade(params: &mut BTreeMap<String, ParamValue>) {
     }
 }
 
+/// Brings the persisted fields of a state of any version up to this one.
+pub fn upgrade_fields(fields: &mut BTreeMap<String, String>) {
+    fields
+        .entry(SHAPES_FIELD.to_string())
+        .or_insert_with(|| format!("\"{}\"", ShapeSet::Mri.name()));
+}
+
 /// What a state of this version stores for `patch`.
 pub fn of_patch(patch: &Patch) -> BTreeMap<String, ParamValue> {
     Param::ALL
@@ -120,6 +130,23 @@ mod tests {
         want.vowel_a = fulcrum_core::vowel::Vowel::Uw;
         assert!(!old.contains_key("preset"));
         assert_same(&old, &of_patch(&want));
+    }
+
+    #[test]
+    fn a_state_without_shapes_keeps_the_mri_shapes_it_was_saved_with() {
+        use crate::params::FulcrumParams;
+        use nice_plug::prelude::Params as _;
+        let params = FulcrumParams::default();
+        assert_eq!(params.patch().shapes, ShapeSet::Tuned);
+        let mut old = BTreeMap::new();
+        upgrade_fields(&mut old);
+        params.deserialize_fields(&old);
+        assert_eq!(params.patch().shapes, ShapeSet::Mri);
+        // A state of this version keeps what it saved.
+        let mut saved = FulcrumParams::default().serialize_fields();
+        upgrade_fields(&mut saved);
+        params.deserialize_fields(&saved);
+        assert_eq!(params.patch().shapes, ShapeSet::Tuned);
     }
 
     #[test]

@@ -248,7 +248,7 @@ impl Vowels {
              `formant_measure::resonances_hz`), with the voice's tract parameters \
              (`Patch::for_voice`: tube lengths 17.0, 14.7 and 12.6 cm, the tuned shapes of \
              `assets/vowels/tuned-area-functions.csv`). The last column is the man's tube \
-             with the MRI shapes as measured (`--shapes mri`, the default shape set). The \
+             with the MRI shapes as measured (`--shapes mri`). The \
              figure `vowels.png` shows, for each vowel and voice, the power spectrum of the \
              engine singing MIDI note 45, 57 or 60 (measured pitch {lo:.2}–{hi:.2} Hz) with \
              `Patch::plain()`: the mean power spectrum of {SEGMENT_LEN}-sample \

@@ -4,7 +4,7 @@
 //!
 //! One `key = value` a line, the keys and values of the [parameter table](crate::params)
 //! (units as the key's row says: SI, or the unit the key names; choices by id); `#`
-//! starts a comment; blank lines are ignored. The first setting must be `format = 2`.
+//! starts a comment; blank lines are ignored. The first setting must be `format = 3`.
 //! `name` is free text. A preset sets every parameter: what it lists, and the default
 //! for what it does not, so a file may list only what differs from the defaults. Numbers
 //! are written with the shortest decimal that reads back as the same `f64`, so
@@ -12,14 +12,16 @@
 //!
 //! ```text
 //! # Fulcrum preset
-//! format = 2
+//! format = 3
 //! name = Tenor
 //! k = 80
 //! vowel_a = aa
 //! ```
 //!
 //! Files of format 1 (Fulcrum 0.1) read as they always did: their keys `glottis.NAME`
-//! are the table's `NAME`, and `oversampling` with `blamp` its `quality`.
+//! are the table's `NAME`, and `oversampling` with `blamp` its `quality`. Files of
+//! formats 1 and 2 were written while the tube's MRI shapes were the default: one that
+//! names no `shapes` has them (format 3 made the tuned shapes the default).
 //!
 //! # Old, damaged and future text
 //!
@@ -34,10 +36,14 @@ use core::fmt::{self, Write as _};
 
 use crate::glottis::ParamId;
 use crate::params::{Param, TABLE};
+use crate::tract::ShapeSet;
 use crate::voice::{Patch, Quality};
 
 /// The format version [`to_text`] writes; [`parse`] reads it and every earlier one.
-pub const FORMAT_VERSION: u32 = 2;
+pub const FORMAT_VERSION: u32 = 3;
+
+/// The last format whose default tube shapes were the MRI ones.
+const LAST_MRI_FORMAT: u32 = 2;
 
 /// Longest preset text accepted, bytes (a full preset is under 2 kB).
 pub const MAX_TEXT_BYTES: usize = 64 * 1024;
@@ -198,6 +204,9 @@ pub fn parse(text: &str) -> Result<Loaded, PresetError> {
     };
 
     let mut patch = Patch::default();
+    if format <= LAST_MRI_FORMAT {
+        patch.shapes = ShapeSet::Mri;
+    }
     let mut name = None;
     let mut warnings = Vec::new();
     let mut seen = [false; TABLE.len() + 2];
@@ -348,7 +357,7 @@ mod tests {
             drone: true,
             gain_db: -6.02,
             voice: crate::voice_type::VoiceType::new(0.75).unwrap(),
-            shapes: crate::tract::ShapeSet::Tuned,
+            shapes: ShapeSet::Tuned,
         }
     }
 
@@ -420,6 +429,24 @@ mod tests {
     }
 
     #[test]
+    fn formats_before_3_without_shapes_have_the_mri_shapes() {
+        for format in 1..=FORMAT_VERSION {
+            let text = format!("format = {format}\nname = x\nvowel_a = ah\n");
+            let p = parse(&text).unwrap().preset.patch;
+            let want = if format <= 2 { ShapeSet::Mri } else { Patch::default().shapes };
+            assert_eq!(p.shapes, want, "format {format}");
+            let named = parse(&format!("{text}shapes = tuned\n")).unwrap().preset.patch;
+            assert_eq!(named.shapes, ShapeSet::Tuned, "format {format}");
+        }
+        assert_eq!(Patch::default().shapes, ShapeSet::Tuned);
+        // What this version writes reads back the same, whatever the shapes.
+        for shapes in [ShapeSet::Mri, ShapeSet::Tuned] {
+            let patch = Patch { shapes, ..Patch::default() };
+            assert_eq!(parse(&to_text_changes("x", &patch)).unwrap().preset.patch, patch);
+        }
+    }
+
+    #[test]
     fn empty_and_foreign_text_load_as_defaults_with_a_warning() {
         for text in ["", "   \n# only a comment\n", "\u{0}\u{1}garbage", "{\"params\": {}}"] {
             let loaded = load(text);
@@ -435,11 +462,11 @@ mod tests {
 
     #[test]
     fn a_future_format_loads_as_defaults_with_a_warning() {
-        let text = to_text("x", &unusual()).replace("format = 2", "format = 3");
-        assert_eq!(parse(&text).unwrap_err(), PresetError::FutureFormat("3".into()));
+        let text = to_text("x", &unusual()).replace("format = 3", "format = 4");
+        assert_eq!(parse(&text).unwrap_err(), PresetError::FutureFormat("4".into()));
         let loaded = load(&text);
         assert_eq!(loaded.preset.patch, Patch::default());
-        assert!(loaded.warnings[0].contains("format 3"), "{:?}", loaded.warnings);
+        assert!(loaded.warnings[0].contains("format 4"), "{:?}", loaded.warnings);
     }
 
     #[test]

@@ -186,11 +186,10 @@ impl fmt::Display for TractKind {
 
 /// Which area functions the tube sings.
 ///
-/// The default is still the MRI set: with the tuned set, two tests of
-/// `core/tests/voice.rs` fail, the aliasing of an 880 Hz /ɑ/ at 44.1 kHz through the
-/// surface-wave source at 2× (the tuned /ɑ/ has its F2 at Peterson & Barney's 1090 Hz, on
-/// the source's alias line at 88.2 − 99·0.88 = 1.08 kHz, where the MRI /ɑ/'s lies lower)
-/// and the step of the 65th note's steal.
+/// The instrument's default (the `shapes` row of the parameter table, and so
+/// `Patch::default()`) is the tuned set; this type's own default, which
+/// [`TractParams::default`] takes, is the MRI set as measured. Presets and plugin states
+/// saved while the MRI set was the instrument's default keep it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
 pub enum ShapeSet {
     /// The MRI shapes of one man (Story 2008; Story, Titze & Hoffman 1996), as
