@@ -1,7 +1,5 @@
 //! The control-rate layer: the live controls glide once per control period, and every
-//! sample of the period reads straight ramps between the period's ends (the fold's
-//! parameters other than Ps take the period's end at its start, so that the fold's
-//! constants are rebuilt once per period).
+//! sample of the period reads straight ramps between the period's ends.
 //!
 //! A period is [`CONTROL_PERIOD`] samples, aligned to the engine's absolute sample index,
 //! so a host that splits its blocks anywhere hears the same output. A value that enters
@@ -46,9 +44,6 @@ const GLOTTIS_ROWS: [Param; 13] = [
     Param::Sm,
     Param::Tau,
 ];
-
-/// The index of Ps in [`GLOTTIS_ROWS`].
-const PS_ROW: usize = 5;
 
 /// The glide of the parameter `param` at `fs_hz`, at rest at `value`.
 fn glide(param: Param, value: f64, fs_hz: f64) -> Glide {
@@ -174,13 +169,15 @@ impl Controls {
     /// through the period, for `patch`.
     #[inline]
     pub(super) fn sample(&self, fraction: f64, patch: &Patch) -> (VoiceControls, f64) {
-        // The fold's parameters other than Ps step to the period's end at its start, so
-        // that its constants are rebuilt once per period; Ps ramps (it is set on every
-        // sample anyway, with the envelope and shimmer).
-        let mut glottis = self.glottis_end;
-        if self.glottis_moves {
-            glottis.ps_pa = self.glottis[PS_ROW].at(fraction);
-        }
+        let glottis = if self.glottis_moves {
+            let mut g = self.glottis_end;
+            for (id, glide) in ParamId::ALL.into_iter().zip(&self.glottis) {
+                *g.slot(id) = glide.at(fraction);
+            }
+            g
+        } else {
+            self.glottis_end
+        };
         let voice = VoiceControls {
             glottis,
             threshold_pa: self.threshold_pa,
@@ -207,7 +204,6 @@ mod tests {
 
     #[test]
     fn glottis_rows_name_the_folds_fields_in_order() {
-        assert_eq!(GLOTTIS_ROWS[PS_ROW], Param::Ps);
         for (id, param) in ParamId::ALL.into_iter().zip(GLOTTIS_ROWS) {
             assert_eq!(id.spec().name, param.info().key);
         }
