@@ -662,6 +662,7 @@ impl Voice {
 
     /// Starts a crossfade to the other tube at the length asked for, if the sounding
     /// tube has another length and no crossfade is under way.
+    #[inline]
     fn follow_length(&mut self) {
         if let Slot::Tube(i) = self.tract {
             // A pending length belongs to a sleeping voice: it is laid when the voice wakes.
@@ -669,12 +670,18 @@ impl Voice {
                 && !self.length_pending
                 && self.tracts.tube_length_cm[i] != self.length_target_cm
             {
-                let j = 1 - i;
-                self.tracts.set_tube_length_cm(j, self.length_target_cm);
-                self.tube_index = j;
-                self.switch_tract(Slot::Tube(j));
+                self.start_length_crossfade(1 - i);
             }
         }
+    }
+
+    /// Lays tube `j` at the length asked for and crossfades to it (once per change of
+    /// length, not per sample: kept out of the per-sample path).
+    #[inline(never)]
+    fn start_length_crossfade(&mut self, j: usize) {
+        self.tracts.set_tube_length_cm(j, self.length_target_cm);
+        self.tube_index = j;
+        self.switch_tract(Slot::Tube(j));
     }
 
     /// Whether the voice is asleep: idle, its tract rung out, so that [`tick`](Self::tick)
