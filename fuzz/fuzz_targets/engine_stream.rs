@@ -1,12 +1,13 @@
-//! Any bytes as a stream of engine commands (events, parameter values of any bit
-//! pattern, renders of a few samples): the output stays finite and within
-//! `OUTPUT_LIMIT`, and nothing panics.
+//! Any bytes as a stream of engine commands (events, per-note events and expressions,
+//! parameter values of any bit pattern, mono and stereo renders of a few samples): the
+//! output stays finite and within `OUTPUT_LIMIT`, and nothing panics.
 #![no_main]
 
 use std::sync::{Mutex, OnceLock};
 
-use fulcrum_core::engine::{Engine, Event};
+use fulcrum_core::engine::{Engine, Event, Expression, NoteRef, NoteTag};
 use fulcrum_core::glottis::ParamId;
+use fulcrum_core::params::Param;
 use fulcrum_core::voice::{OUTPUT_LIMIT, Patch};
 use libfuzzer_sys::fuzz_target;
 
@@ -28,7 +29,17 @@ fuzz_target!(|data: &[u8]| {
         let mut raw = [0u8; 8];
         raw[..chunk.len() - 1].copy_from_slice(&chunk[1..]);
         let value = f64::from_le_bytes(raw);
-        match op % 8 {
+        // A note's channel and id, and a reference to notes, from the value's bytes.
+        let tag = NoteTag {
+            channel: raw[1] % 16,
+            id: (raw[2] & 1 == 1).then_some(i32::from(raw[3] % 8)),
+        };
+        let note = match raw[4] % 3 {
+            0 => NoteRef::Id(i32::from(raw[3] % 8)),
+            1 => NoteRef::Key { key: raw[0], channel: raw[1] % 16 },
+            _ => NoteRef::Channel(raw[1] % 16),
+        };
+        match op % 13 {
             0 => e.handle(Event::NoteOn { key: raw[0], velocity: value }),
             1 => e.handle(Event::NoteOff { key: raw[0] }),
             2 => e.handle(Event::PitchBend(value)),
@@ -47,6 +58,37 @@ fuzz_target!(|data: &[u8]| {
                 e.set_patch(&patch);
             }
             6 => e.handle(if raw[0] & 1 == 0 { Event::AllNotesOff } else { Event::AllSoundOff }),
+            7 => e.handle(Event::TaggedNoteOn { key: raw[0], velocity: value, tag }),
+            8 => e.handle(Event::TaggedNoteOff { key: raw[0], tag }),
+            9 => {
+                // Any row, per-note or not, with any offset.
+                let param = Param::ALL[usize::from(op / 13) % Param::ALL.len()];
+                e.handle(Event::NoteModulation { note, param, offset: value });
+            }
+            10 => {
+                let expression = match op / 13 % 8 {
+                    0 => Expression::Pressure(value),
+                    1 => Expression::Tuning(value),
+                    2 => Expression::Vibrato(value),
+                    3 => Expression::Brightness(value),
+                    4 => Expression::Breath(value),
+                    5 => Expression::Volume(value),
+                    _ => Expression::Pan(value),
+                };
+                e.handle(Event::NoteExpression { note, expression });
+                if op / 13 % 8 == 7 {
+                    e.handle(Event::Pressure(value));
+                }
+            }
+            11 => {
+                let n = usize::from(raw[0]) % 64 + 1;
+                let (mut left, mut right) = ([0.0f32; 64], [0.0f32; 64]);
+                e.process_stereo(&mut left[..n], &mut right[..n]);
+                for y in left[..n].iter().chain(&right[..n]) {
+                    assert!(y.is_finite() && f64::from(y.abs()) <= OUTPUT_LIMIT, "output {y}");
+                }
+                while e.take_ended().is_some() {}
+            }
             _ => {
                 for _ in 0..(usize::from(raw[0]) % 64 + 1) {
                     let y = e.tick();
