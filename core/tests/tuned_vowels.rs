@@ -1,4 +1,4 @@
-//! The tuned vowels: the tube's shapes for men, women and children (issue 16).
+//! The tuned vowels: the tube's shapes for men, women and children.
 //!
 //! The shapes come from `fulcrum tune-vowels` (`fulcrum_core::offline::tune`); here they
 //! are checked as the tube sounds them, by its impulse response and the project's

@@ -1,4 +1,4 @@
-//! The playable voice (issue 4), measured from the engine's output: tuning, sustain,
+//! The playable voice, measured from the engine's output: tuning, sustain,
 //! release, clicks, block invariance, polyphony, allocation, antialiasing, drone and the
 //! paper's drive.
 //!

@@ -1,4 +1,4 @@
-//! Vowels: the tube and formant tracts fed by the glottal flow (issue 3).
+//! Vowels: the tube and formant tracts fed by the glottal flow.
 //!
 //! Formants are measured from each tract's impulse response (the peaks of
 //! |U_lips/U_glottis|, see `fulcrum_core::offline::formant_measure`). Run
