@@ -8,11 +8,12 @@
 //! pan; the engine is built at the host's sample rate in `activate`, and `process` never
 //! allocates.
 
-// nice-plug's export macros (`nice_export_clap!`, `nice_export_vst3!`) expand to the
-// C ABI entry points, which are `unsafe` code: allowed for this crate, whose own code
-// has none.
+// The C ABI entry points are `unsafe` code: nice-plug's VST3 export macro and the CLAP
+// entry point of `clap_entry`, which wraps nice-plug's CLAP plugin. Allowed for this
+// crate; the rest of its code has none.
 #![allow(unsafe_code)]
 
+mod clap_entry;
 pub mod controllers;
 mod editor;
 pub mod monitor;
@@ -370,5 +371,5 @@ impl Vst3Plugin for Fulcrum {
         &[Vst3SubCategory::Instrument, Vst3SubCategory::Synth];
 }
 
-nice_export_clap!(Fulcrum);
+// The CLAP entry point is `clap_entry`'s, which filters nice-plug's events.
 nice_export_vst3!(Fulcrum);

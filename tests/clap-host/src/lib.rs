@@ -185,8 +185,9 @@ pub enum Ev {
     Mod {
         /// CLAP parameter ID.
         param: u32,
-        /// The note id, or `None` for every note.
-        id: Option<(u8, u16, u32)>,
+        /// The key, channel and note id (`None`: any note on that key and channel), or
+        /// `None` for every note.
+        id: Option<(u8, u16, Option<u32>)>,
         /// The amount.
         amount: f64,
     },
@@ -503,9 +504,12 @@ impl Plugin {
                             }
                             Ev::Mod { param, id, amount } => {
                                 let pckn = match id {
-                                    Some((key, channel, id)) => {
-                                        Pckn::new(0u16, channel, u16::from(key), id)
-                                    }
+                                    Some((key, channel, id)) => Pckn::new(
+                                        0u16,
+                                        channel,
+                                        u16::from(key),
+                                        id.map_or(Match::All, Match::Specific),
+                                    ),
                                     None => Pckn::match_all(),
                                 };
                                 in_events.push(&ParamModEvent::new(

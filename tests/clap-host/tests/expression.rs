@@ -131,7 +131,7 @@ fn ps_modulated_on_one_note_of_a_chord_changes_that_note_alone() {
     let mut p = plugin();
     let params = p.params();
     let ps = find(&params, "Subglottal pressure Ps").id;
-    let up = Ev::Mod { param: ps, id: Some((KEYS[0], 0, IDS[0])), amount: 0.15 };
+    let up = Ev::Mod { param: ps, id: Some((KEYS[0], 0, Some(IDS[0]))), amount: 0.15 };
     let Parts { a, b, a_in_chord, b_in_chord } = parts(&mut p, &[up]);
 
     let (fa, fb) = (pitch(&a), pitch(&b));
@@ -221,17 +221,26 @@ fn every_note_that_ends_is_reported_with_its_id_and_key_stolen_ones_too() {
 }
 
 #[test]
-fn polyphonic_modulation_of_a_row_not_marked_per_note_does_no_harm() {
+fn modulation_of_one_note_on_a_row_not_marked_per_note_is_ignored() {
     let mut p = plugin();
     let params = p.params();
     let mass = find(&params, "Mass M");
     assert!(!mass.per_note);
-    // A host must not send it (the parameter lacks the flag); one that does is not
-    // crashed on: nice-plug takes it as a modulation of the parameter as a whole.
-    let m = Ev::Mod { param: mass.id, id: Some((KEYS[0], 0, IDS[0])), amount: 0.1 };
-    let chord = render(&mut p, &[0, 1], &[m]);
-    assert!(chord.iter().all(|v| v.is_finite()));
-    assert!(rms(&chord.iter().map(|v| *v as f32).collect::<Vec<_>>()) > 1e-3);
+    let plain = render(&mut p, &[0, 1], &[]);
+    // A host must not send these (the parameter lacks CLAP's per-note flag); one that
+    // does changes nothing: addressed by note id, or by key and channel alone.
+    for id in [Some((KEYS[0], 0, Some(IDS[0]))), Some((KEYS[0], 0, None))] {
+        let m = Ev::Mod { param: mass.id, id, amount: 0.1 };
+        let chord = render(&mut p, &[0, 1], &[m]);
+        let change_db = level_db(&minus(&chord, &plain)) - level_db(&plain);
+        println!("{id:?}: the chord moved by {change_db:.1} dB");
+        assert!(change_db < -100.0, "{id:?}: {change_db:.1} dB");
+    }
+    // The same modulation of the parameter as a whole moves both notes.
+    let whole = render(&mut p, &[0, 1], &[Ev::Mod { param: mass.id, id: None, amount: 0.1 }]);
+    let change_db = level_db(&minus(&whole, &plain)) - level_db(&plain);
+    println!("the whole parameter: {change_db:.1} dB");
+    assert!(change_db > -20.0, "{change_db:.1} dB");
 }
 
 /// A MIDI pitch bend message on `channel` (0-based) of `raw` (0–16383, 8192 centre).
@@ -336,6 +345,7 @@ fn a_stream_of_modulation_and_expressions_renders_without_allocating() {
     let mut p = plugin();
     let params = p.params();
     let rows: Vec<u32> = params.iter().filter(|q| q.per_note).map(|q| q.id).collect();
+    let mass = find(&params, "Mass M").id;
     let kinds = [
         NoteExpressionType::Pressure,
         NoteExpressionType::Tuning,
@@ -350,8 +360,11 @@ fn a_stream_of_modulation_and_expressions_renders_without_allocating() {
         let at = step * 120;
         let x = (step as f64 * 0.37).sin();
         for i in 0..2 {
-            let id = Some((KEYS[i], 0, IDS[i]));
+            let id = Some((KEYS[i], 0, Some(IDS[i])));
             events.push((at, Ev::Mod { param: rows[step % rows.len()], id, amount: 0.1 * x }));
+            // And one the plugin ignores: a row not marked per-note, by key and channel.
+            let id = Some((KEYS[i], 0, None));
+            events.push((at, Ev::Mod { param: mass, id, amount: 0.1 * x }));
             let kind = kinds[(step + i) % kinds.len()];
             let value = match kind {
                 NoteExpressionType::Tuning => 2.0 * x,
