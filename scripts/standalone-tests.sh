@@ -2,13 +2,15 @@
 # Tests the standalone app for real, headless:
 #   1. JACK: `jackd --no-realtime --sync -d dummy`, the standalone on it, a MIDI note looped by
 #      `jack_midiseq`, the output recorded by `jack_rec` and checked for pitch and release
-#      (tests/standalone/check_recording.py);
+#      (tests/standalone/check_recording.py); then an MPE phrase looped by a JACK client of
+#      ours (tests/standalone/mpe_client.py, JACK-Client from PyPI), each note checked for
+#      its own pitch (tests/standalone/check_mpe_recording.py);
 #   2. the editor under Xvfb, the on-screen keyboard played with computer keys (xdotool):
 #      a screenshot is taken, checked not to be blank, and saved;
 # both with the debug build and `assert_process_allocs`: an allocation in the audio
 # callback, with the editor open and a note sounding, aborts the app and fails the test.
 # Needs (Debian): jackd2, xvfb, xdotool, imagemagick, libasound2-dev, libjack-jackd2-dev,
-# and python3 with numpy (FULCRUM_VENV, as for the plugin tests).
+# and python3 with numpy and JACK-Client (FULCRUM_VENV, as for the plugin tests).
 # Output: "${CARGO_TARGET_DIR:-target}/standalone-tests/" (recording, screenshot, logs).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -21,7 +23,7 @@ venv="${FULCRUM_VENV:-$target/plugin-venv}"
 if [ ! -x "$venv/bin/python" ]; then
   python3 -m venv "$venv"
 fi
-"$venv/bin/pip" install --quiet --disable-pip-version-check numpy
+"$venv/bin/pip" install --quiet --disable-pip-version-check numpy JACK-Client
 
 echo "== build the standalone (debug, assert_process_allocs)"
 cargo build -p fulcrum-standalone --features assert_process_allocs
@@ -97,6 +99,21 @@ echo "recording $port"
 jack_rec -f "$out/jack-recording.wav" -d 8 -b 16 "$port" >"$out/jack_rec.log" 2>&1
 alive "$app_pid" standalone-jack
 "$venv/bin/python" tests/standalone/check_recording.py "$out/jack-recording.wav" 57 2.0
+kill "$app_pid"
+wait "$app_pid" 2>/dev/null || true
+
+echo "== JACK: an MPE phrase in (two member channels, a master bend), a recording out"
+"$venv/bin/python" tests/standalone/mpe_client.py mpe >"$out/mpe-client.log" 2>&1 &
+pids+=($!)
+wait_for "jack_lsp | grep -q '^mpe:out'" 30
+"$app" -b jack --connect-jack-midi-input mpe:out >"$out/standalone-mpe.log" 2>&1 &
+app_pid=$!
+pids+=($app_pid)
+wait_for "jack_lsp | grep -qi '^fulcrum:'" 120
+port="$(jack_lsp | grep -m1 -i '^fulcrum:.*_1$')"
+jack_rec -f "$out/mpe-recording.wav" -d 9 -b 16 "$port" >"$out/jack_rec-mpe.log" 2>&1
+alive "$app_pid" standalone-mpe
+"$venv/bin/python" tests/standalone/check_mpe_recording.py "$out/mpe-recording.wav"
 kill "$app_pid"
 wait "$app_pid" 2>/dev/null || true
 
