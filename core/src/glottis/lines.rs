@@ -110,11 +110,36 @@ impl Lines {
     }
 
     /// Ẍ1 at (X1, Ẋ1) with net damping `beta_per_s` (from
-    /// [`damping_per_s`](Self::damping_per_s)), m/s².
+    /// [`damping_per_s`](Self::damping_per_s)), m/s², for either exit law.
     #[inline(always)]
     pub(crate) fn acceleration(&self, x1_m: f64, v_m_per_s: f64, beta_per_s: f64) -> f64 {
+        self.acceleration_of::<true>(x1_m, v_m_per_s, beta_per_s)
+    }
+
+    /// [`acceleration`](Self::acceleration) for an exit law known to the compiler: with
+    /// `EXIT_MOVES_WITH_V` false (eq. 4, the seesaw, whose `a2_v` is 0) A2 is a function
+    /// of X1 alone, and the same value is computed without Ẋ1's term (`0·Ẋ1` adds
+    /// nothing).
+    ///
+    /// Written for the integrator's critical path. In RK4 a stage's X1 is known one stage
+    /// before its Ẋ1 (`Glottis::advance`), so whatever depends on X1 alone runs ahead:
+    /// eq. (12)'s division is `c/A1` times `A1 − A2`, not `c·(A1 − A2)` over `A1`, and
+    /// for the seesaw the whole of eq. (12)'s force is ready before Ẋ1 is, leaving on the
+    /// path from one stage's acceleration to the next only the damping's multiply-add and
+    /// a subtraction.
+    #[inline(always)]
+    pub(crate) fn acceleration_of<const EXIT_MOVES_WITH_V: bool>(
+        &self,
+        x1_m: f64,
+        v_m_per_s: f64,
+        beta_per_s: f64,
+    ) -> f64 {
         let l1 = self.a1_x_m * x1_m + self.a1_0_m2;
-        let l2 = self.a2_x_m * x1_m + (self.a2_v_m_s * v_m_per_s + self.a2_0_m2);
+        let l2 = if EXIT_MOVES_WITH_V {
+            self.a2_x_m * x1_m + (self.a2_v_m_s * v_m_per_s + self.a2_0_m2)
+        } else {
+            self.a2_x_m * x1_m + self.a2_0_m2
+        };
         let a1 = if l1 > 0.0 { l1 } else { self.a1_contact_m2 };
         let a2 = if l2 > 0.0 { l2 } else { self.a2_contact_m2 };
         let drive = if a1 > a2 { self.force_per_kg_m_per_s2 * (a1 - a2) / a1 } else { 0.0 };

@@ -366,18 +366,30 @@ impl Glottis {
     /// stage waits on the previous acceleration through one multiply-add, not two.
     #[inline(always)]
     pub fn advance(&mut self, h_s: f64) -> GlottalSample {
+        match self.model {
+            Model::Seesaw => self.advance_with::<false>(h_s),
+            Model::SurfaceWave => self.advance_with::<true>(h_s),
+        }
+    }
+
+    /// [`advance`](Self::advance) with the exit law's stage (see
+    /// `Lines::acceleration_of`). Each stage's X1 depends on the acceleration two stages
+    /// back and its Ẋ1 on the one before, which is what lets the X1 part of a stage run
+    /// ahead of the previous one's end.
+    #[inline(always)]
+    fn advance_with<const EXIT_MOVES_WITH_V: bool>(&mut self, h_s: f64) -> GlottalSample {
         let (h, hh, h6) = (h_s, 0.5 * h_s, h_s * (1.0 / 6.0));
         let (x, v) = (self.x1_m, self.v_m_per_s);
         let lines = &self.lines;
         let beta = lines.damping_per_s(self.drive_per_s);
-        let a1 = lines.acceleration(x, v, beta);
+        let a1 = lines.acceleration_of::<EXIT_MOVES_WITH_V>(x, v, beta);
         let (x2, v2) = (x + hh * v, v + hh * a1);
-        let a2 = lines.acceleration(x2, v2, beta);
+        let a2 = lines.acceleration_of::<EXIT_MOVES_WITH_V>(x2, v2, beta);
         let (x3, v3) = (x2 + hh * hh * a1, v + hh * a2);
-        let a3 = lines.acceleration(x3, v3, beta);
+        let a3 = lines.acceleration_of::<EXIT_MOVES_WITH_V>(x3, v3, beta);
         let x_end = x + h * v;
         let (x4, v4) = (x_end + h * hh * a2, v + h * a3);
-        let a4 = lines.acceleration(x4, v4, beta);
+        let a4 = lines.acceleration_of::<EXIT_MOVES_WITH_V>(x4, v4, beta);
         // x + h/6·(v + 2·v2 + 2·v3 + v4) and v + h/6·(a1 + 2·a2 + 2·a3 + a4).
         self.x1_m = x_end + h * h6 * (a1 + a2 + a3);
         let v_so_far = v + h6 * (a1 + 2.0 * (a2 + a3));
