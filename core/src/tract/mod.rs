@@ -53,6 +53,7 @@
 mod coupling;
 mod formant;
 mod radiation;
+mod ramp;
 mod tube;
 
 pub(crate) use tube::TubeView;

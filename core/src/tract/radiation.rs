@@ -107,9 +107,23 @@ impl LipReflection {
 
     /// Sets the load for a last section of area `tube_area_m2` opening through lips of
     /// area `lip_area_m2`, at `rate_hz`, with sound speed `c`.
+    #[cfg(test)]
     pub(crate) fn set(&mut self, tube_area_m2: f64, lip_area_m2: f64, rate_hz: f64, c: f64) {
+        let coefficients = self.coefficients_for(tube_area_m2, lip_area_m2, rate_hz, c);
+        self.set_coefficients(coefficients);
+    }
+
+    /// The `(b0, b1, a1)` that [`set`](Self::set) would give (the open end's `(−1, 0,
+    /// 0)` for [`LipModel::Open`]).
+    pub(crate) fn coefficients_for(
+        &self,
+        tube_area_m2: f64,
+        lip_area_m2: f64,
+        rate_hz: f64,
+        c: f64,
+    ) -> (f64, f64, f64) {
         if self.model == LipModel::Open {
-            return;
+            return (-1.0, 0.0, 0.0);
         }
         // Impedances relative to the tube's Z0 = ρc/A_tube (ρ cancels).
         let r = 128.0 / (9.0 * PI * PI) * tube_area_m2 / lip_area_m2;
@@ -119,9 +133,13 @@ impl LipReflection {
         let kl = 2.0 * rate_hz * l;
         let (n0, n1) = (kl * (r - 1.0) - r, -kl * (r - 1.0) - r);
         let (d0, d1) = (kl * (r + 1.0) + r, -kl * (r + 1.0) + r);
-        self.b0 = n0 / d0;
-        self.b1 = n1 / d0;
-        self.a1 = d1 / d0;
+        (n0 / d0, n1 / d0, d1 / d0)
+    }
+
+    /// Sets `(b0, b1, a1)` directly (a gliding tube ramps them).
+    #[inline]
+    pub(crate) fn set_coefficients(&mut self, (b0, b1, a1): (f64, f64, f64)) {
+        (self.b0, self.b1, self.a1) = (b0, b1, a1);
     }
 
     /// `(b0, b1, a1)` of `R(z) = (b0 + b1·z⁻¹)/(1 + a1·z⁻¹)`.

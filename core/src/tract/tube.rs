@@ -4,6 +4,7 @@
 
 use super::coupling::GlottalEnd;
 use super::radiation::{Differentiator, LipModel, LipReflection, Radiation};
+use super::ramp::{CoefficientRamp, EndCoefficients, GLIDE_PERIOD};
 use super::{SMOOTHING_TIME_S, TractError, check_rate, smoothing_coefficient};
 use crate::dsp::{Decimator, Simd};
 use crate::vowel::{AreaFunction, mean_section_log_area};
@@ -174,7 +175,12 @@ pub struct Tube {
     lip_area: f64,
     lip_target: f64,
     gliding: bool,
-    beta: f64,
+    /// The glide's one-pole coefficient per glide period of [`GLIDE_PERIOD`] host
+    /// samples: `1 − (1 − β)^P` for the per-sample β of [`SMOOTHING_TIME_S`].
+    beta_period: f64,
+    /// The coefficients' ramp over the present glide period (see `tract::ramp`), boxed
+    /// so that a tube is not much larger than the other tracts.
+    ramp: Box<CoefficientRamp>,
     loss_gain: f64,
     inject: f64,
     /// 1/√Z0 of the last section.
@@ -230,7 +236,9 @@ impl Tube {
             lip_area: 0.0,
             lip_target: 0.0,
             gliding: false,
-            beta: smoothing_coefficient(SMOOTHING_TIME_S, fs_hz),
+            beta_period: 1.0
+                - (1.0 - smoothing_coefficient(SMOOTHING_TIME_S, fs_hz)).powi(GLIDE_PERIOD as i32),
+            ramp: Box::new(CoefficientRamp::new(capacity + JUNCTION_GROUP)),
             loss_gain: (-core::f64::consts::PI * params.loss_bandwidth_hz / rate_hz).exp(),
             inject: 0.0,
             inv_sqrt_z_last: 1.0,
@@ -432,15 +440,20 @@ impl Tube {
         self.host_output(out)
     }
 
-    /// Moves a gliding shape one host sample towards its target. The shape moves at the
-    /// host rate, as every control does, and the waves at the internal rate: a glide
-    /// recomputes the junctions (a division and a square root each) once per host sample,
-    /// not once per internal step.
+    /// Moves a gliding shape one host sample towards its target: the coefficients step
+    /// along the present glide period's ramp, and a new period starts when one ends and
+    /// the shape is still gliding (see `tract::ramp`). The waves move at the internal
+    /// rate, the coefficients at the host rate, the shape once per period.
     #[inline]
     fn follow_shape(&mut self) {
-        if self.gliding {
-            self.glide();
+        if !self.ramp.is_running() {
+            if !self.gliding {
+                return;
+            }
+            self.glide_period();
         }
+        let ends = self.ramp.advance(&mut self.k, &mut self.t, self.n);
+        self.set_ends(ends);
     }
 
     /// One internal step whose output goes into the decimator, if there is one.
@@ -583,10 +596,12 @@ impl Tube {
         self.update_coefficients();
     }
 
-    /// Moves the areas one host sample towards their targets.
-    fn glide(&mut self) {
+    /// Moves the areas one glide period towards their targets and starts the
+    /// coefficients' ramp to them.
+    #[inline(never)]
+    fn glide_period(&mut self) {
         let n = self.n;
-        let b = self.beta;
+        let b = self.beta_period;
         let mut moving = false;
         // Without branches, so that the loop runs in lanes.
         for (a, &t) in self.area[..n].iter_mut().zip(&self.target[..n]) {
@@ -603,10 +618,29 @@ impl Tube {
             self.lip_area = self.lip_target;
         }
         self.gliding = moving;
-        self.update_coefficients();
+        let ends = self.coefficients_to_ramp();
+        self.ramp.start(&self.k, &self.t, n, ends);
     }
 
+    /// The coefficients of the present areas, at once (no ramp).
     fn update_coefficients(&mut self) {
+        let ends = self.coefficients_to_ramp();
+        self.ramp.jump(&mut self.k, &mut self.t, self.n, ends);
+        self.set_ends(ends);
+    }
+
+    /// Gives the glottal end, the last section and the lips their coefficients.
+    #[inline]
+    fn set_ends(&mut self, ends: EndCoefficients) {
+        self.inject = ends.inject;
+        self.inv_sqrt_z_last = ends.inv_sqrt_z_last;
+        self.glottal_end.set_impedance(ends.z_first);
+        self.lips.set_coefficients(ends.lips);
+    }
+
+    /// The coefficients of the present areas: the junctions' into the ramp's targets,
+    /// the others returned.
+    fn coefficients_to_ramp(&mut self) -> EndCoefficients {
         let n = self.n;
         // Junction j joins sections j − 1 and j. In f32, with one division (the gain over
         // the sum) and one square root per junction, and every slice cut to one length
@@ -619,7 +653,8 @@ impl Tube {
         }
         let m = n - 1;
         let (left, right) = (&self.area_f32[..m], &self.area_f32[1..n]);
-        let (k, t) = (&mut self.k[1..n], &mut self.t[1..n]);
+        let (k, t) = self.ramp.targets_mut();
+        let (k, t) = (&mut k[1..n], &mut t[1..n]);
         let g = self.loss_gain as f32;
         for j in 0..m {
             let (a, b) = (left[j], right[j]);
@@ -632,15 +667,17 @@ impl Tube {
         // A flow source in parallel with the glottal impedance: p⁺ = r·p⁻ + Z0·(1 + r)/2·U,
         // in waves normalised by √Z0.
         let z_first = rho_c / self.area[0];
-        self.glottal_end.set_impedance(z_first);
-        self.inject = z_first.sqrt() * (1.0 + self.params.glottal_reflection) / 2.0;
-        self.inv_sqrt_z_last = 1.0 / (rho_c / self.area[n - 1]).sqrt();
-        self.lips.set(
-            self.area[n - 1],
-            self.lip_area,
-            self.rate_hz,
-            self.params.speed_of_sound_m_per_s,
-        );
+        EndCoefficients {
+            inject: z_first.sqrt() * (1.0 + self.params.glottal_reflection) / 2.0,
+            z_first,
+            inv_sqrt_z_last: 1.0 / (rho_c / self.area[n - 1]).sqrt(),
+            lips: self.lips.coefficients_for(
+                self.area[n - 1],
+                self.lip_area,
+                self.rate_hz,
+                self.params.speed_of_sound_m_per_s,
+            ),
+        }
     }
 }
 

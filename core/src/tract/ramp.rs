@@ -1,0 +1,181 @@
+//! A gliding tube's coefficients at control rate: the shape glides once per period of
+//! [`GLIDE_PERIOD`] host samples, and its junctions' coefficients and the scalars that
+//! follow the shape ramp linearly, sample by sample, to the values at the period's end.
+//!
+//! Recomputing every junction (a division and a square root each) on every host sample
+//! was most of what a moving vowel cost. The shape's glide itself is a one-pole per
+//! section (time constant [`super::SMOOTHING_TIME_S`]), stepped once per period by the
+//! period's coefficient, so the areas at each period's end are those of the per-sample
+//! glide. Between two ends each coefficient moves on a straight line: a convex mix of
+//! two junctions is passive (`k² + t²` stays at most the loss gain's square) and a mix of
+//! two stable lip filters is stable.
+
+/// Host samples per glide period of a tube's shape: 0.67 ms at 48 kHz, 3% of the
+/// shape's glide time constant.
+pub(super) const GLIDE_PERIOD: usize = 32;
+
+/// What a tube's shape sets besides its junctions: the glottal end's impedance and
+/// injection gain, the last section's 1/√Z0 and the lips' reflection filter.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(super) struct EndCoefficients {
+    /// Gain from U to the wave leaving the glottis.
+    pub inject: f64,
+    /// Z0 of the first section, Pa·s/m³.
+    pub z_first: f64,
+    /// 1/√Z0 of the last section.
+    pub inv_sqrt_z_last: f64,
+    /// The lip reflection `(b0, b1, a1)`.
+    pub lips: (f64, f64, f64),
+}
+
+impl EndCoefficients {
+    const fn to_array(self) -> [f64; 6] {
+        [self.inject, self.z_first, self.inv_sqrt_z_last, self.lips.0, self.lips.1, self.lips.2]
+    }
+
+    const fn from_array(a: [f64; 6]) -> Self {
+        Self { inject: a[0], z_first: a[1], inv_sqrt_z_last: a[2], lips: (a[3], a[4], a[5]) }
+    }
+
+    fn zip(self, other: Self, f: impl Fn(f64, f64) -> f64) -> Self {
+        let (a, b) = (self.to_array(), other.to_array());
+        Self::from_array(core::array::from_fn(|i| f(a[i], b[i])))
+    }
+}
+
+/// The ramp of one tube's coefficients over a glide period.
+#[derive(Clone, Debug)]
+pub(super) struct CoefficientRamp {
+    /// The junctions' coefficients at the period's end, and their steps per host sample
+    /// (index 0 unused, as in the tube's).
+    k_end: Vec<f32>,
+    t_end: Vec<f32>,
+    k_step: Vec<f32>,
+    t_step: Vec<f32>,
+    ends: EndCoefficients,
+    ends_end: EndCoefficients,
+    ends_step: EndCoefficients,
+    /// Host samples left in the period's ramp; 0 when none runs.
+    left: usize,
+}
+
+impl CoefficientRamp {
+    /// A ramp for junction arrays of length `len`; none runs.
+    pub(super) fn new(len: usize) -> Self {
+        let zeros = || vec![0.0f32; len];
+        Self {
+            k_end: zeros(),
+            t_end: zeros(),
+            k_step: zeros(),
+            t_step: zeros(),
+            ends: EndCoefficients::default(),
+            ends_end: EndCoefficients::default(),
+            ends_step: EndCoefficients::default(),
+            left: 0,
+        }
+    }
+
+    /// Whether a period's ramp runs.
+    #[inline(always)]
+    pub(super) const fn is_running(&self) -> bool {
+        self.left > 0
+    }
+
+    /// The coefficients the tube has now, besides its junctions'.
+    #[cfg(test)]
+    pub(super) const fn ends(&self) -> EndCoefficients {
+        self.ends
+    }
+
+    /// Where a tube writes the junctions' coefficients at the end of the next period
+    /// (or of an immediate update).
+    pub(super) fn targets_mut(&mut self) -> (&mut [f32], &mut [f32]) {
+        (&mut self.k_end, &mut self.t_end)
+    }
+
+    /// Jumps to the targets: `k` and `t` take them over junctions `1..n`, and `ends`
+    /// is what the tube now has. No ramp runs after it.
+    pub(super) fn jump(&mut self, k: &mut [f32], t: &mut [f32], n: usize, ends: EndCoefficients) {
+        k[1..n].copy_from_slice(&self.k_end[1..n]);
+        t[1..n].copy_from_slice(&self.t_end[1..n]);
+        self.ends = ends;
+        self.left = 0;
+    }
+
+    /// Starts the ramp from `k`, `t` and the present ends to the targets and `ends_end`
+    /// over [`GLIDE_PERIOD`] host samples.
+    pub(super) fn start(&mut self, k: &[f32], t: &[f32], n: usize, ends_end: EndCoefficients) {
+        let steps = GLIDE_PERIOD as f32;
+        let junctions = self.k_end[1..n].iter().zip(&k[1..n]);
+        for (step, (&end, &now)) in self.k_step[1..n].iter_mut().zip(junctions) {
+            *step = (end - now) / steps;
+        }
+        let junctions = self.t_end[1..n].iter().zip(&t[1..n]);
+        for (step, (&end, &now)) in self.t_step[1..n].iter_mut().zip(junctions) {
+            *step = (end - now) / steps;
+        }
+        self.ends_end = ends_end;
+        self.ends_step = ends_end.zip(self.ends, |end, now| (end - now) / GLIDE_PERIOD as f64);
+        self.left = GLIDE_PERIOD;
+    }
+
+    /// One host sample of the ramp over junctions `1..n`; returns the ends the tube now
+    /// has. The period's last sample lands on the targets exactly.
+    #[inline]
+    pub(super) fn advance(&mut self, k: &mut [f32], t: &mut [f32], n: usize) -> EndCoefficients {
+        self.left -= 1;
+        if self.left == 0 {
+            let ends = self.ends_end;
+            self.jump(k, t, n, ends);
+            return ends;
+        }
+        for (x, &d) in k[1..n].iter_mut().zip(&self.k_step[1..n]) {
+            *x += d;
+        }
+        for (x, &d) in t[1..n].iter_mut().zip(&self.t_step[1..n]) {
+            *x += d;
+        }
+        self.ends = self.ends.zip(self.ends_step, |now, step| now + step);
+        self.ends
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_ramp_moves_in_equal_steps_and_lands_on_its_targets() {
+        let n = 5;
+        let mut ramp = CoefficientRamp::new(8);
+        let (mut k, mut t) = (vec![0.0f32; 8], vec![0.0f32; 8]);
+        let want_k: Vec<f32> = (1..n).map(|j| 0.1 * j as f32).collect();
+        let want_t: Vec<f32> = (1..n).map(|j| 1.0 - 0.05 * j as f32).collect();
+        let (k_end, t_end) = ramp.targets_mut();
+        k_end[1..n].copy_from_slice(&want_k);
+        t_end[1..n].copy_from_slice(&want_t);
+        let end = EndCoefficients {
+            inject: 2.0,
+            z_first: 3.0,
+            inv_sqrt_z_last: 4.0,
+            lips: (-0.5, 0.1, -0.2),
+        };
+        ramp.start(&k, &t, n, end);
+        let mut last = ramp.ends();
+        for i in 1..=GLIDE_PERIOD {
+            assert!(ramp.is_running());
+            let ends = ramp.advance(&mut k, &mut t, n);
+            let share = i as f64 / GLIDE_PERIOD as f64;
+            assert!((ends.inject - 2.0 * share).abs() < 1e-12, "{i}: {ends:?}");
+            assert!((f64::from(k[2]) - 0.2 * share).abs() < 1e-6, "{i}: {}", k[2]);
+            assert!(ends.z_first > last.z_first);
+            last = ends;
+        }
+        assert!(!ramp.is_running());
+        assert_eq!(last, end);
+        assert_eq!(k[1..n], want_k[..]);
+        assert_eq!(t[1..n], want_t[..]);
+        // The junctions past the active ones are left alone.
+        assert!(k[n..].iter().chain(&t[n..]).all(|&x| x == 0.0));
+    }
+}
