@@ -510,3 +510,71 @@ fn print_formant_table() {
         println!("| {kind} | {fs} Hz | {best:.0} |");
     }
 }
+
+/// The largest fourth difference of `x`: a click is broadband, and the fourth difference
+/// weighs the top of the band 16 times and the formants' region little.
+fn largest_fourth_difference(x: &[f64]) -> f64 {
+    x.windows(5)
+        .map(|w| (w[4] - 4.0 * w[3] + 6.0 * w[2] - 4.0 * w[1] + w[0]).abs())
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn a_sounding_tube_moves_its_length_without_a_click() {
+    let fs = 48_000.0;
+    let flow: Vec<f64> =
+        paper::fig3(fs).render(1.2).unwrap().iter().map(|s| s.u_m3_per_s).collect();
+    let settled = (0.3 * fs) as usize;
+    // A control period of a 48 kHz host; the length glides 17 → 15 → 17 cm over 0.6 s
+    // (crossing 11 whole sections each way at the tube's 96 kHz).
+    let period = 32;
+    let length_at = |i: usize| {
+        let t = (i.saturating_sub(settled)) as f64 / fs;
+        17.0 - 2.0 * (std::f64::consts::PI * (t / 0.6).min(1.0)).sin().powi(2)
+    };
+    // `Some(true)`: moved in place; `Some(false)`: laid anew at each period; `None`: still.
+    let run = |moves: Option<bool>| -> (Vec<f64>, usize) {
+        let mut tube = Tract::new(TractKind::Tube, fs, Vowel::Ah, &TractParams::default()).unwrap();
+        let mut moved = 0;
+        let out = flow
+            .iter()
+            .enumerate()
+            .map(|(i, &u)| {
+                if i > settled && i % period == 0 {
+                    let cm = length_at(i);
+                    match moves {
+                        Some(true) => {
+                            assert!(tube.move_tract_length_cm(cm).unwrap(), "a glide is a move");
+                            moved += 1;
+                        }
+                        Some(false) => tube.set_tract_length_cm(cm).unwrap(),
+                        None => {}
+                    }
+                }
+                tube.tick(u)
+            })
+            .collect();
+        (out, moved)
+    };
+    let (out, moved) = run(Some(true));
+    assert!(moved > 500);
+    let still = largest_fourth_difference(&out[(0.1 * fs) as usize..settled]);
+    let sweep = largest_fourth_difference(&out[settled..]);
+    let (jumped, _) = run(Some(false));
+    let jumps = largest_fourth_difference(&jumped[settled..]);
+    println!(
+        "largest fourth difference while the length moves, against the still tube's: \
+         {:.2} moved in place, {:.2} laid anew each period",
+        sweep / still,
+        jumps / still
+    );
+    assert!(sweep <= 1.3 * still, "moving the length clicks: {:.2}", sweep / still);
+    // 0.3 s after it came back to 17 cm, the tube sings what one that never moved sings.
+    let (never, _) = run(None);
+    let tail = out.len() - (0.1 * fs) as usize;
+    let energy = |x: &[f64]| x.iter().map(|v| v * v).sum::<f64>();
+    let difference: Vec<f64> = out[tail..].iter().zip(&never[tail..]).map(|(a, b)| a - b).collect();
+    let below_db = 10.0 * (energy(&difference) / energy(&never[tail..])).log10();
+    println!("back at 17 cm, the difference from the tube that never moved: {below_db:.1} dB");
+    assert!(below_db < -80.0, "{below_db:.1} dB");
+}

@@ -67,8 +67,8 @@ pub use radiation::{
 };
 pub use tube::{
     DEFAULT_GLOTTAL_REFLECTION, DEFAULT_LOSS_BANDWIDTH_HZ, DEFAULT_SPEED_OF_SOUND_M_PER_S,
-    DEFAULT_TRACT_LENGTH_CM, MAX_SHAPE_SECTIONS, MIN_INTERNAL_RATE_HZ, TRACT_LENGTH_RANGE_CM, Tube,
-    TubeParams,
+    DEFAULT_TRACT_LENGTH_CM, MAX_MOVE_SECTIONS, MAX_SHAPE_SECTIONS, MIN_INTERNAL_RATE_HZ,
+    TRACT_LENGTH_RANGE_CM, Tube, TubeParams,
 };
 
 use crate::voice_type::VoiceType;
@@ -460,6 +460,16 @@ impl Tract {
                 Ok(())
             }
             _ => Err(TractError::Length(cm)),
+        }
+    }
+
+    /// Moves a sounding tube's length, cm, without a click (see
+    /// [`Tube::move_tract_length_cm`]); `Ok(false)` when the change is too large for a
+    /// move. The other tracts only check the length.
+    pub fn move_tract_length_cm(&mut self, cm: f64) -> Result<bool, TractError> {
+        match &mut self.inner {
+            Inner::Tube(t) => t.move_tract_length_cm(cm),
+            _ => self.set_tract_length_cm(cm).map(|()| true),
         }
     }
 

@@ -93,6 +93,11 @@ impl CoefficientRamp {
         (&mut self.k_end, &mut self.t_end)
     }
 
+    /// Stops the ramp where it is: the coefficients keep their present values.
+    pub(super) fn stop(&mut self) {
+        self.left = 0;
+    }
+
     /// Jumps to the targets: `k` and `t` take them over junctions `1..n`, and `ends`
     /// is what the tube now has. No ramp runs after it.
     pub(super) fn jump(&mut self, k: &mut [f32], t: &mut [f32], n: usize, ends: EndCoefficients) {

@@ -7,7 +7,7 @@ use super::radiation::{Differentiator, LipModel, LipReflection, Radiation};
 use super::ramp::{CoefficientRamp, EndCoefficients, GLIDE_PERIOD};
 use super::{SMOOTHING_TIME_S, TractError, check_rate, smoothing_coefficient};
 use crate::dsp::{Decimator, Simd};
-use crate::vowel::{AreaFunction, mean_section_log_area};
+use crate::vowel::{AreaFunction, mean_section_area};
 
 /// Speed of sound in the warm, humid air of the tract, m/s: 35 000 cm/s, the value
 /// Story, Titze & Hoffman (1996, Sec. III C) use with their area functions.
@@ -68,6 +68,17 @@ pub const DEFAULT_LOSS_BANDWIDTH_HZ: f64 = 10.0;
 pub const MIN_INTERNAL_RATE_HZ: f64 = 80_000.0;
 
 pub use crate::vowel::MAX_SHAPE_SECTIONS;
+
+/// The most whole sections a sounding tube adds or drops in one move of its length
+/// ([`Tube::move_tract_length_cm`]): 0.73 cm at the 96 kHz of a 48 kHz host, more than a
+/// control period of any glide of the length asks for.
+pub const MAX_MOVE_SECTIONS: usize = 2;
+
+/// The fraction of a section above a whole number of sections over which section 0's
+/// own area fades in (see `Tube::first_area_m2`). A tube whose fractional section is at
+/// least this long sounds as laid; of the voice types' lengths only the woman's at
+/// 44.1 kHz (a fraction of 0.04) is below it.
+const FIRST_SECTION_FADE: f64 = 0.25;
 
 /// Junctions scattered per group of SIMD lanes: eight f32 lanes of AVX2, two groups of
 /// four of SSE2.
@@ -163,7 +174,7 @@ pub struct Tube {
     area_f32: Vec<f32>,
     target: Vec<f64>,
     /// The areas of `shape_a` and of `shape_b` over each section of the current layout
-    /// (the exponential of the mean log area, see [`mean_section_log_area`]): computed
+    /// (the exponential of the mean log area, [`mean_section_area`] of their logarithms): computed
     /// when a shape or the layout changes, so that a moving morph only mixes them.
     sections_a: Vec<f64>,
     sections_b: Vec<f64>,
@@ -187,6 +198,10 @@ pub struct Tube {
     inv_sqrt_z_last: f64,
     shape_a: Vec<f64>,
     shape_b: Vec<f64>,
+    /// ln of `shape_a` and `shape_b`, for laying them over the sections without a
+    /// logarithm per section each time the length moves.
+    log_shape_a: Vec<f64>,
+    log_shape_b: Vec<f64>,
     morph: f64,
     lips: LipReflection,
     glottis_in_prev: f64,
@@ -244,6 +259,8 @@ impl Tube {
             inv_sqrt_z_last: 1.0,
             shape_a: shape_buf(),
             shape_b: shape_buf(),
+            log_shape_a: shape_buf(),
+            log_shape_b: shape_buf(),
             morph: 0.0,
             lips: LipReflection::new(params.lips),
             glottis_in_prev: 0.0,
@@ -254,8 +271,7 @@ impl Tube {
             simd: Simd::detect(),
             glottal_end: GlottalEnd::default(),
         };
-        tube.shape_a.extend_from_slice(&shape.areas_m2);
-        tube.shape_b.extend_from_slice(&shape.areas_m2);
+        tube.store_shapes(&shape.areas_m2, &shape.areas_m2);
         tube.layout();
         tube.snap();
         Ok(tube)
@@ -301,8 +317,7 @@ impl Tube {
         let (b, x) = (self.shape_b.clone(), self.morph);
         let mut tube = Self::new(fs_hz, self.params, &shape)?;
         tube.set_coupled(self.glottal_end.coupled);
-        tube.shape_b.clear();
-        tube.shape_b.extend_from_slice(&b);
+        tube.store_shapes(&shape.areas_m2, &b);
         tube.morph = x;
         tube.layout();
         tube.snap();
@@ -310,9 +325,11 @@ impl Tube {
         Ok(())
     }
 
-    /// Changes the tract length, cm. The fractional part of the length moves smoothly;
-    /// when the whole number of sections changes, the waves are kept section by section,
-    /// which may click: meant for changes between notes, not for vibrato.
+    /// Lays the tube at a new length, cm: when the whole number of sections changes, the
+    /// waves are kept section by section from the glottis and the shape jumps to the new
+    /// layout, which clicks on a sounding tube: meant for a silent tube or a jump. A
+    /// sounding tube follows a moving length with
+    /// [`move_tract_length_cm`](Self::move_tract_length_cm).
     pub fn set_tract_length_cm(&mut self, cm: f64) -> Result<(), TractError> {
         check_length(cm)?;
         self.params.tract_length_cm = cm;
@@ -328,6 +345,80 @@ impl Tube {
             self.snap();
         }
         Ok(())
+    }
+
+    /// Moves the length of a sounding tube to `cm`, without a click: the fractional
+    /// section at the glottis end grows or shrinks, and when the whole number of sections
+    /// changes a section is added or dropped at the glottis end, its waves taken from the
+    /// fractional section's delays (and given back to them), so that the waves in the
+    /// tube stay where they are; the shape then glides to its new layout. Adding a
+    /// section is exact (the fractional section grown to a whole one is a whole section
+    /// with a transparent junction); dropping one loses the reflection of the first
+    /// junction at that instant (a few per cent of the wave at the glottis end).
+    ///
+    /// Returns `Ok(false)`, changing nothing, when the whole number of sections would
+    /// change by more than [`MAX_MOVE_SECTIONS`]: such a change is a jump
+    /// ([`set_tract_length_cm`](Self::set_tract_length_cm)) or a crossfade, not a move.
+    /// Never allocates.
+    pub fn move_tract_length_cm(&mut self, cm: f64) -> Result<bool, TractError> {
+        check_length(cm)?;
+        let (n, frac) = self.sections_for(cm);
+        if n.abs_diff(self.n) > MAX_MOVE_SECTIONS {
+            return Ok(false);
+        }
+        while self.n < n {
+            self.add_section();
+        }
+        while self.n > n {
+            self.drop_section();
+        }
+        self.params.tract_length_cm = cm;
+        self.frac = frac;
+        self.relay();
+        Ok(true)
+    }
+
+    /// Adds a section at the glottis end: the fractional section, grown to a whole one,
+    /// becomes section 0 (its delays, the last wave that left the glottis and the last that
+    /// arrived from the first junction, become its waves), and the sections move up one.
+    fn add_section(&mut self) {
+        let n = self.n;
+        for waves in [&mut self.fwd, &mut self.bwd] {
+            waves.copy_within(0..n, 1);
+        }
+        self.fwd[0] = self.glottis_out_prev as f32;
+        self.bwd[0] = self.glottis_in_prev as f32;
+        // The new section continues the first: the junction between them is transparent
+        // until the shape glides to the new layout.
+        self.area.copy_within(0..n, 1);
+        self.k.copy_within(1..n, 2);
+        self.t.copy_within(1..n, 2);
+        self.k[1] = 0.0;
+        self.t[1] = self.loss_gain as f32;
+        self.ramp.stop();
+        self.n = n + 1;
+    }
+
+    /// Drops section 0: the sections move down one, and the fractional section's delays
+    /// take what section 0 held, the wave on its way to the glottis and the wave the first
+    /// junction sends on into section 1.
+    fn drop_section(&mut self) {
+        let n = self.n;
+        let (k1, t1) = (f64::from(self.k[1]), f64::from(self.t[1]));
+        let (to_lips, from_lips) = (f64::from(self.fwd[0]), f64::from(self.bwd[1]));
+        self.glottis_in_prev = f64::from(self.bwd[0]);
+        self.glottis_out_prev = (t1 * to_lips - k1 * from_lips) / self.loss_gain;
+        for waves in [&mut self.fwd, &mut self.bwd] {
+            waves.copy_within(1..n, 0);
+            waves[n - 1] = 0.0;
+        }
+        self.area.copy_within(1..n, 0);
+        self.k.copy_within(2..n, 1);
+        self.t.copy_within(2..n, 1);
+        self.k[n - 1] = 0.0;
+        self.t[n - 1] = 0.0;
+        self.ramp.stop();
+        self.n = n - 1;
     }
 
     /// Glides to `shape` (over [`SMOOTHING_TIME_S`]).
@@ -349,14 +440,25 @@ impl Tube {
         if a.areas_m2 != self.shape_a || b.areas_m2 != self.shape_b {
             check_shape(a)?;
             check_shape(b)?;
-            self.shape_a.clear();
-            self.shape_a.extend_from_slice(&a.areas_m2);
-            self.shape_b.clear();
-            self.shape_b.extend_from_slice(&b.areas_m2);
+            self.store_shapes(&a.areas_m2, &b.areas_m2);
             self.lay_sections();
         }
         self.set_morph_position(x);
         Ok(())
+    }
+
+    /// Keeps the two shapes of the morph (checked ones, within the buffers' capacity)
+    /// and their logarithms.
+    fn store_shapes(&mut self, a: &[f64], b: &[f64]) {
+        for (shape, logs, areas) in [
+            (&mut self.shape_a, &mut self.log_shape_a, a),
+            (&mut self.shape_b, &mut self.log_shape_b, b),
+        ] {
+            shape.clear();
+            shape.extend_from_slice(areas);
+            logs.clear();
+            logs.extend(areas.iter().map(|x| x.ln()));
+        }
     }
 
     /// Moves the mix between the two shapes of the last [`set_morph`](Self::set_morph),
@@ -540,17 +642,27 @@ impl Tube {
         entering
     }
 
+    /// The whole sections and the fraction of one of a tube `cm` long at this rate.
+    fn sections_for(&self, cm: f64) -> (usize, f64) {
+        let cap = self.fwd.len() - 1 - JUNCTION_GROUP;
+        let exact = cm / 100.0 * self.rate_hz / self.params.speed_of_sound_m_per_s;
+        let n = (exact.floor() as usize).clamp(2, cap);
+        (n, (exact - n as f64).clamp(0.0, 1.0))
+    }
+
     /// Sections for the current length and rate.
     fn layout(&mut self) {
-        let cap = self.fwd.len() - 1 - JUNCTION_GROUP;
-        let exact =
-            self.params.tract_length_cm / 100.0 * self.rate_hz / self.params.speed_of_sound_m_per_s;
-        let n = (exact.floor() as usize).clamp(2, cap);
+        let (n, frac) = self.sections_for(self.params.tract_length_cm);
         self.n = n;
-        self.frac = (exact - n as f64).clamp(0.0, 1.0);
+        self.frac = frac;
         // The junctions beyond the last section scatter nothing (see `step`).
         self.k[n..].fill(0.0);
         self.t[n..].fill(0.0);
+        self.relay();
+    }
+
+    /// The shape laid anew over the present sections, to glide to.
+    fn relay(&mut self) {
         self.loss_gain = self.loss_gain_now();
         self.lay_sections();
         self.mix_target();
@@ -565,11 +677,11 @@ impl Tube {
             // Section 0 is `1 + frac` sections long (see `step`).
             let from = if i == 0 { 0.0 } else { (i as f64 + self.frac) / exact };
             let to = (i as f64 + 1.0 + self.frac) / exact;
-            self.sections_a[i] = mean_section_log_area(&self.shape_a, from, to).exp();
+            self.sections_a[i] = mean_section_area(&self.log_shape_a, from, to).exp();
             self.sections_b[i] = if same {
                 self.sections_a[i]
             } else {
-                mean_section_log_area(&self.shape_b, from, to).exp()
+                mean_section_area(&self.log_shape_b, from, to).exp()
             };
         }
     }
@@ -638,6 +750,18 @@ impl Tube {
         self.lips.set_coefficients(ends.lips);
     }
 
+    /// The area section 0 sounds with, m²: its own, or, while the fractional part of
+    /// the length is within [`FIRST_SECTION_FADE`] of a whole section, a geometric mix
+    /// that reaches section 1's at a whole number of sections. So a section added or
+    /// dropped at the glottis end (see [`move_tract_length_cm`](Self::move_tract_length_cm))
+    /// comes and goes behind a transparent junction, and the glottal end's impedance does
+    /// not jump with it.
+    fn first_area_m2(&self) -> f64 {
+        let own = self.area[0];
+        let weight = self.frac / FIRST_SECTION_FADE;
+        if weight >= 1.0 { own } else { own.powf(weight) * self.area[1].powf(1.0 - weight) }
+    }
+
     /// The coefficients of the present areas: the junctions' into the ramp's targets,
     /// the others returned.
     fn coefficients_to_ramp(&mut self) -> EndCoefficients {
@@ -651,6 +775,8 @@ impl Tube {
         for (a32, &a) in self.area_f32[..n].iter_mut().zip(&self.area[..n]) {
             *a32 = a as f32;
         }
+        let first_area = self.first_area_m2();
+        self.area_f32[0] = first_area as f32;
         let m = n - 1;
         let (left, right) = (&self.area_f32[..m], &self.area_f32[1..n]);
         let (k, t) = self.ramp.targets_mut();
@@ -666,7 +792,7 @@ impl Tube {
             self.params.radiation.air_density_kg_per_m3 * self.params.speed_of_sound_m_per_s;
         // A flow source in parallel with the glottal impedance: p⁺ = r·p⁻ + Z0·(1 + r)/2·U,
         // in waves normalised by √Z0.
-        let z_first = rho_c / self.area[0];
+        let z_first = rho_c / first_area;
         EndCoefficients {
             inject: z_first.sqrt() * (1.0 + self.params.glottal_reflection) / 2.0,
             z_first,
@@ -752,7 +878,8 @@ impl Tube {
         let n = self.n;
         let (mut k, mut t) = (vec![0.0; n], vec![0.0; n]);
         for j in 1..n {
-            (k[j], t[j]) = junction(self.area[j - 1], self.area[j], self.loss_gain);
+            let left = if j == 1 { self.first_area_m2() } else { self.area[j - 1] };
+            (k[j], t[j]) = junction(left, self.area[j], self.loss_gain);
         }
         TubeView {
             k,

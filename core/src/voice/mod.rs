@@ -226,6 +226,16 @@ impl Tracts {
         let _ = self.tubes[i].set_tract_length_cm(cm);
         self.tube_length_cm[i] = cm;
     }
+
+    /// Moves sounding tube `i` to `cm` in place, if the change is small enough for a move
+    /// (see [`Tube::move_tract_length_cm`](crate::tract::Tube::move_tract_length_cm)).
+    fn move_tube_length_cm(&mut self, i: usize, cm: f64) -> bool {
+        let moved = matches!(self.tubes[i].move_tract_length_cm(cm), Ok(true));
+        if moved {
+            self.tube_length_cm[i] = cm;
+        }
+        moved
+    }
 }
 
 /// Per-cycle random perturbations (jitter of the pitch, shimmer of the pressure): unit
@@ -633,15 +643,21 @@ impl Voice {
         }
     }
 
-    /// Sets the tube length, cm. A sounding tube is not re-laid while it sounds (its
-    /// sections would jump when their whole number changes, a click): the voice
-    /// crossfades from it to its second tube, laid at the new length, and a length that
-    /// keeps moving is followed one crossfade after another. A sleeping voice, or one
-    /// sounding another tract, lays its tubes at the length when it next needs them.
+    /// Sets the tube length, cm. A sounding tube follows a length that moves by a few
+    /// sections at a time in place, as a glide of the length does from one control period
+    /// to the next (see [`Tube::move_tract_length_cm`](crate::tract::Tube::move_tract_length_cm)).
+    /// A larger jump would click: for it the voice crossfades from the sounding tube to its
+    /// second tube, laid at the new length. A sleeping voice, or one sounding another
+    /// tract, lays its tubes at the length when it next needs them.
     pub fn set_tract_length_cm(&mut self, cm: f64) {
         self.length_target_cm = cm;
         if self.is_asleep() || !matches!(self.tract, Slot::Tube(_)) {
             self.length_pending = true;
+        } else if let Slot::Tube(i) = self.tract
+            && self.tracts.tube_length_cm[i] != cm
+        {
+            // Too large a change is left to `follow_length`'s crossfade.
+            self.tracts.move_tube_length_cm(i, cm);
         }
     }
 

@@ -84,31 +84,22 @@ impl AreaFunction {
 
 /// Length-weighted mean of piecewise-constant equal-length `areas` between the relative
 /// positions `from` and `to` (0 = first section's start, 1 = last section's end); 0 for
-/// no sections. Does not allocate.
-fn mean_section_area(areas: &[f64], from: f64, to: f64) -> f64 {
-    weighted_mean(areas, from, to, |a| a)
-}
-
-/// As [`mean_section_area`] but of ln(area): the log of the geometric mean.
-pub(crate) fn mean_section_log_area(areas: &[f64], from: f64, to: f64) -> f64 {
-    weighted_mean(areas, from, to, f64::ln)
-}
-
-fn weighted_mean(areas: &[f64], from: f64, to: f64, f: impl Fn(f64) -> f64) -> f64 {
+/// no sections. Of their logarithms, the log of the geometric mean. Does not allocate.
+pub(crate) fn mean_section_area(areas: &[f64], from: f64, to: f64) -> f64 {
     let n = areas.len();
     if n == 0 {
         return 0.0;
     }
     let (a, b) = (from.clamp(0.0, 1.0) * n as f64, to.clamp(0.0, 1.0) * n as f64);
     if b - a < 1e-12 {
-        return f(areas[(a as usize).min(n - 1)]);
+        return areas[(a as usize).min(n - 1)];
     }
     let mut sum = 0.0;
     let mut i = a as usize;
     while i < n && (i as f64) < b {
         let lo = a.max(i as f64);
         let hi = b.min((i + 1) as f64);
-        sum += f(areas[i]) * (hi - lo).max(0.0);
+        sum += areas[i] * (hi - lo).max(0.0);
         i += 1;
     }
     sum / (b - a)

@@ -5,7 +5,7 @@
 mod data;
 
 pub(crate) use data::TUNED_CSV;
-pub(crate) use data::mean_section_log_area;
+pub(crate) use data::mean_section_area;
 pub use data::{
     AreaFunction, DataError, FormantTarget, MAX_SHAPE_SECTIONS, TunedShapes, VowelData,
 };
