@@ -26,7 +26,7 @@ pub use midi::MidiInput;
 use crate::monitor::{Observer, ScopeFrame};
 use crate::voice::{
     Begun, MAX_VOICES, OUTPUT_FULL_SCALE_PA, OUTPUT_LIMIT, Patch, Stage, Voice, VoiceControls,
-    VoiceError, VoiceMode,
+    VoiceError, VoiceMode, VoiceSettings,
 };
 use controls::{Controls, Period};
 use expression::NoteExpr;
@@ -223,9 +223,13 @@ impl Engine {
             return;
         }
         let vowels_changed = (old.vowel_a, old.vowel_b) != (self.patch.vowel_a, self.patch.vowel_b);
+        let settings = VoiceSettings::of(&self.patch);
+        let settings_changed = settings != VoiceSettings::of(&old);
         let morph = self.controls.morph();
         for (v, note) in self.voices.iter_mut().zip(&self.notes) {
-            v.apply(&self.patch);
+            if settings_changed {
+                v.apply(&settings);
+            }
             if vowels_changed {
                 // The tracts glide to the new vowels (the morph position glides in the
                 // control periods).
@@ -338,6 +342,13 @@ impl Engine {
     /// Voice `index` takes the note `key` with `tag`: the note it had (if it had one)
     /// has ended.
     fn begin_note(&mut self, index: usize, key: u8, tag: NoteTag) {
+        let v = &mut self.voices[index];
+        if v.is_asleep() {
+            // The vowel morph and tract length the periods gave the other voices.
+            let shared = self.controls.shared();
+            v.set_morph(self.patch.vowel_a, self.patch.vowel_b, shared.morph);
+            v.set_tract_length_cm(shared.tract_length_cm);
+        }
         let note = &mut self.notes[index];
         if let Some(ended) = note.ended() {
             self.ended.push(ended);
@@ -536,7 +547,9 @@ impl Engine {
             return;
         }
         let p = &self.patch;
-        for (v, _) in self.voices.iter_mut().zip(&self.notes).filter(|(_, n)| !n.active) {
+        // A sleeping voice takes them when it is woken (`begin_note`).
+        let voices = self.voices.iter_mut().zip(&self.notes);
+        for (v, _) in voices.filter(|(v, n)| !n.active && !v.is_asleep()) {
             if let Some(morph) = period.morph {
                 v.set_morph(p.vowel_a, p.vowel_b, morph);
             }

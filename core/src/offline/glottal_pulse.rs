@@ -4,7 +4,7 @@
 
 use crate::GlottalSample;
 use crate::offline::analysis::{CycleMetrics, cycle_metrics};
-use crate::voice::{Coupling, Patch, Voice, VoiceControls, VoiceError};
+use crate::voice::{Coupling, Patch, Voice, VoiceControls, VoiceError, VoiceSettings};
 use crate::vowel::Vowel;
 
 /// Time a note is left to settle before its pulse is measured, s.
@@ -54,7 +54,7 @@ pub fn sing(
 ) -> Result<Option<Pulse>, VoiceError> {
     let patch = Patch { vowel_a: vowel, morph: 0.0, coupling, ..*patch };
     let mut voice = Voice::new(&patch, fs_hz, 1)?;
-    voice.apply(&patch);
+    voice.apply(&VoiceSettings::of(&patch));
     let controls = VoiceControls::of(&patch);
     voice.note_on(key, 1.0, &patch, 1, false);
     let skip = (SETTLE_S * fs_hz) as usize;

@@ -14,7 +14,7 @@ pub use source::{
 };
 
 use crate::dsp::{DelayLine, Noise, OnePole, fastmath};
-use crate::glottis::{ConfigError, GlottisParams, ParamId};
+use crate::glottis::{ConfigError, Contact, GlottisParams, Model, ParamId};
 use crate::tract::{Tract, TractError, TractKind};
 use crate::vowel::Vowel;
 use core::f64::consts::TAU;
@@ -281,6 +281,48 @@ impl VoiceControls {
             breathiness: patch.breathiness,
             vibrato_rate_hz: patch.vibrato_rate_hz,
             vibrato_depth_cents: patch.vibrato_depth_cents,
+        }
+    }
+}
+
+/// What [`Voice::apply`] takes from a patch: the settings that are not smoothed per
+/// sample. A patch whose other fields alone changed, as a host's automation of a smoothed
+/// parameter changes it on every block, leaves the voices' settings alone.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct VoiceSettings {
+    /// The exit law (the `model` row).
+    pub model: Model,
+    /// The fold's drive (`drive`).
+    pub drive: Drive,
+    /// The source's oversampling and corners (`quality`).
+    pub quality: Quality,
+    /// The contact law (`contact`).
+    pub contact: Contact,
+    /// Whether the glottis hears the tract (`coupling`).
+    pub coupling: Coupling,
+    /// The tract (`tract`).
+    pub tract: TractKind,
+    /// The envelope's attack, s (`attack`).
+    pub attack_s: f64,
+    /// The envelope's release, s (`release`).
+    pub release_s: f64,
+    /// The pitch's glide, s (`glide`).
+    pub glide_s: f64,
+}
+
+impl VoiceSettings {
+    /// The settings of `patch`.
+    pub const fn of(patch: &Patch) -> Self {
+        Self {
+            model: patch.model,
+            drive: patch.drive,
+            quality: patch.quality,
+            contact: patch.contact,
+            coupling: patch.coupling,
+            tract: patch.tract,
+            attack_s: patch.attack_s,
+            release_s: patch.release_s,
+            glide_s: patch.glide_s,
         }
     }
 }
@@ -592,7 +634,7 @@ impl Voice {
     /// with the regulated drive, 0 for the paper's drive (which keeps whatever swing it was
     /// started with) and the surface-wave model (whose physics has a threshold of its own).
     fn threshold_pa(&self, patch: &Patch, threshold_pa: f64) -> f64 {
-        if (patch.drive, patch.model) == (Drive::Regulated, crate::glottis::Model::Seesaw) {
+        if (patch.drive, patch.model) == (Drive::Regulated, Model::Seesaw) {
             threshold_pa
         } else {
             0.0
@@ -612,23 +654,23 @@ impl Voice {
         self.key = None;
     }
 
-    /// Applies the patch's settings that are not smoothed per sample: model, drive,
-    /// tract kind, vowels, morph, tract length, envelope times and glide. Never allocates.
-    pub fn apply(&mut self, patch: &Patch) {
-        self.source.set_model(patch.model);
-        self.source.set_drive(patch.drive);
-        if patch.quality != self.source.settings().quality {
-            self.source.set_quality(patch.quality);
+    /// Applies the patch's settings that are not smoothed per sample (see
+    /// [`VoiceSettings`]). Never allocates.
+    pub fn apply(&mut self, s: &VoiceSettings) {
+        self.source.set_model(s.model);
+        self.source.set_drive(s.drive);
+        if s.quality != self.source.settings().quality {
+            self.source.set_quality(s.quality);
             self.follow_quality();
         }
-        self.source.set_contact(patch.contact);
-        let coupled = patch.coupling == Coupling::On;
+        self.source.set_contact(s.contact);
+        let coupled = s.coupling == Coupling::On;
         self.tracts.tubes.iter_mut().for_each(|t| t.set_coupled(coupled));
-        if patch.tract != self.tract.kind() {
-            self.switch_tract(slot_of(patch.tract, self.tube_index));
+        if s.tract != self.tract.kind() {
+            self.switch_tract(slot_of(s.tract, self.tube_index));
         }
-        self.envelope.set_times(patch.attack_s, patch.release_s, self.fs_hz);
-        self.pitch = OnePole::new(self.pitch.value(), patch.glide_s, self.fs_hz);
+        self.envelope.set_times(s.attack_s, s.release_s, self.fs_hz);
+        self.pitch = OnePole::new(self.pitch.value(), s.glide_s, self.fs_hz);
     }
 
     /// Sets the vowel morph: the tracts sounding glide to it, the others and those of a
