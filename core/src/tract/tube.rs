@@ -70,9 +70,10 @@ pub const MIN_INTERNAL_RATE_HZ: f64 = 80_000.0;
 pub use crate::vowel::MAX_SHAPE_SECTIONS;
 
 /// The most whole sections a sounding tube adds or drops in one move of its length
-/// ([`Tube::move_tract_length_cm`]): 0.73 cm at the 96 kHz of a 48 kHz host, more than a
-/// control period of any glide of the length asks for.
-pub const MAX_MOVE_SECTIONS: usize = 2;
+/// ([`Tube::move_tract_length_cm`]): one, 0.36 cm at the 96 kHz of a 48 kHz host. The
+/// fractional section's delays hold the waves of one section, so only one can be added
+/// or dropped at a time.
+pub const MAX_MOVE_SECTIONS: usize = 1;
 
 /// The fraction of a section above a whole number of sections over which section 0's
 /// own area fades in (see `Tube::first_area_m2`). A tube whose fractional section is at
@@ -366,10 +367,9 @@ impl Tube {
         if n.abs_diff(self.n) > MAX_MOVE_SECTIONS {
             return Ok(false);
         }
-        while self.n < n {
+        if n > self.n {
             self.add_section();
-        }
-        while self.n > n {
+        } else if n < self.n {
             self.drop_section();
         }
         self.params.tract_length_cm = cm;

@@ -377,7 +377,10 @@ fn a_stream_of_modulation_and_expressions_renders_without_allocating() {
     }
     events.push((frames(1.0), Ev::NoteOff { key: KEYS[0], channel: 0, id: IDS[0] }));
     events.push((frames(1.0), Ev::NoteOff { key: KEYS[1], channel: 0, id: IDS[1] }));
-    let r = p.render_stereo(frames(1.5), &events).unwrap();
+    // A second after the note-offs: the brightness expressions take the notes towards
+    // vowel B, /i/, whose F1 rings out slowly (about 400 dB/s), and pressed hard they take
+    // about half a second to fall the 190 dB to where a voice sleeps and its note ends.
+    let r = p.render_stereo(frames(2.0), &events).unwrap();
     assert!(r.left.iter().chain(&r.right).all(|v| v.is_finite()));
     assert!(rms(&r.left) > 1e-3 && r.left != r.right, "the pans did not reach the output");
     assert_eq!(r.ended.len(), 2, "{:?}", r.ended);
