@@ -187,6 +187,9 @@ pub struct Tube {
     lip_area: f64,
     lip_target: f64,
     gliding: bool,
+    /// Whether the coefficients' ramp runs: the ramp's own state, kept here so that a
+    /// still tube's samples do not reach into the boxed ramp.
+    ramping: bool,
     /// The glide's one-pole coefficient per glide period of [`GLIDE_PERIOD`] host
     /// samples: `1 − (1 − β)^P` for the per-sample β of [`SMOOTHING_TIME_S`].
     beta_period: f64,
@@ -252,6 +255,7 @@ impl Tube {
             lip_area: 0.0,
             lip_target: 0.0,
             gliding: false,
+            ramping: false,
             beta_period: 1.0
                 - (1.0 - smoothing_coefficient(SMOOTHING_TIME_S, fs_hz)).powi(GLIDE_PERIOD as i32),
             ramp: Box::new(CoefficientRamp::new(capacity + JUNCTION_GROUP)),
@@ -396,6 +400,7 @@ impl Tube {
         self.k[1] = 0.0;
         self.t[1] = self.loss_gain as f32;
         self.ramp.stop();
+        self.ramping = false;
         self.n = n + 1;
     }
 
@@ -418,6 +423,7 @@ impl Tube {
         self.k[n - 1] = 0.0;
         self.t[n - 1] = 0.0;
         self.ramp.stop();
+        self.ramping = false;
         self.n = n - 1;
     }
 
@@ -548,13 +554,18 @@ impl Tube {
     /// rate, the coefficients at the host rate, the shape once per period.
     #[inline]
     fn follow_shape(&mut self) {
-        if !self.ramp.is_running() {
-            if !self.gliding {
-                return;
-            }
+        if self.ramping || self.gliding {
+            self.shape_step();
+        }
+    }
+
+    /// One host sample of a shape that glides or whose coefficients ramp.
+    fn shape_step(&mut self) {
+        if !self.ramping {
             self.glide_period();
         }
         let ends = self.ramp.advance(&mut self.k, &mut self.t, self.n);
+        self.ramping = self.ramp.is_running();
         self.set_ends(ends);
     }
 
@@ -732,12 +743,14 @@ impl Tube {
         self.gliding = moving;
         let ends = self.coefficients_to_ramp();
         self.ramp.start(&self.k, &self.t, n, ends);
+        self.ramping = true;
     }
 
     /// The coefficients of the present areas, at once (no ramp).
     fn update_coefficients(&mut self) {
         let ends = self.coefficients_to_ramp();
         self.ramp.jump(&mut self.k, &mut self.t, self.n, ends);
+        self.ramping = false;
         self.set_ends(ends);
     }
 
