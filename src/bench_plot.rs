@@ -7,10 +7,11 @@ use std::path::Path;
 use crate::figures::plot::{self, Figure, PALETTE, Panel, Series};
 
 /// The header the `blocks` benchmark writes, column for column.
-const HEADER: &str = "voices,ns_per_voice_sample,ns_per_sample";
+const HEADER: &str = "voices,ns_per_voice_sample,ns_per_sample,peer_ns_per_sample";
 
-/// The target of BENCHMARKS.md for many voices, ns per voice-sample.
-const TARGET_NS_PER_VOICE_SAMPLE: f64 = 20.0;
+/// The target of BENCHMARKS.md for many voices: a voice-sample in this share of the time
+/// the `pink-trombone` crate takes for one voice's sample in the same run.
+const TARGET_SHARE_OF_PEER: f64 = 0.13;
 
 /// One row of the sweep.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -19,6 +20,8 @@ pub struct SweepRow {
     pub voices: u32,
     /// Cost per voice and output sample, ns.
     pub ns_per_voice_sample: f64,
+    /// The peer's one voice in the same run, ns per sample.
+    pub peer_ns_per_sample: f64,
 }
 
 /// Reads the benchmark's CSV; `Err` is a one-line message naming the line at fault.
@@ -30,15 +33,17 @@ pub fn parse_sweep(text: &str) -> Result<Vec<SweepRow>, String> {
     }
     let mut rows = Vec::new();
     for (i, line) in lines {
-        let bad = || format!("line {}: expected three numbers, got `{}`", i + 1, line.trim());
+        let bad = || format!("line {}: expected four numbers, got `{}`", i + 1, line.trim());
         let fields: Vec<&str> = line.split(',').map(str::trim).collect();
-        let [voices, per_voice, _per_sample] = fields[..] else { return Err(bad()) };
+        let [voices, per_voice, _per_sample, peer] = fields[..] else { return Err(bad()) };
         let voices: u32 = voices.parse().map_err(|_| bad())?;
         let per_voice: f64 = per_voice.parse().map_err(|_| bad())?;
-        if voices == 0 || !per_voice.is_finite() || per_voice < 0.0 {
-            return Err(format!("line {}: voices must be ≥ 1 and the cost finite and ≥ 0", i + 1));
+        let peer: f64 = peer.parse().map_err(|_| bad())?;
+        let cost = |x: f64| x.is_finite() && x >= 0.0;
+        if voices == 0 || !cost(per_voice) || !cost(peer) {
+            return Err(format!("line {}: voices must be ≥ 1 and the costs finite and ≥ 0", i + 1));
         }
-        rows.push(SweepRow { voices, ns_per_voice_sample: per_voice });
+        rows.push(SweepRow { voices, ns_per_voice_sample: per_voice, peer_ns_per_sample: peer });
     }
     if rows.is_empty() {
         return Err("no rows after the header".into());
@@ -46,12 +51,16 @@ pub fn parse_sweep(text: &str) -> Result<Vec<SweepRow>, String> {
     Ok(rows)
 }
 
-/// The figure of `rows`: Fulcrum's cost per voice-sample and the target, against voices.
+/// The figure of `rows`: Fulcrum's cost per voice-sample against voices, the peer's one
+/// voice in the same run, and the target, a share of the peer's.
 pub fn figure(rows: &[SweepRow]) -> Figure {
     let points: Vec<(f64, f64)> =
         rows.iter().map(|r| (f64::from(r.voices), r.ns_per_voice_sample)).collect();
     let max_voices = points.iter().map(|p| p.0).fold(1.0, f64::max);
-    let top = points.iter().map(|p| p.1).fold(TARGET_NS_PER_VOICE_SAMPLE, f64::max);
+    let peer = rows.iter().map(|r| r.peer_ns_per_sample).sum::<f64>() / rows.len() as f64;
+    let target = TARGET_SHARE_OF_PEER * peer;
+    let top = points.iter().map(|p| p.1).fold(peer, f64::max);
+    let level = |y: f64| vec![(0.0, y), (max_voices, y)];
     let mut panel = Panel::new(
         "128-sample blocks at 48 kHz, default quality",
         "voices sounding",
@@ -59,12 +68,14 @@ pub fn figure(rows: &[SweepRow]) -> Figure {
         vec![
             Series { label: "Fulcrum".into(), colour: PALETTE[0], points },
             Series {
-                label: "target (20 ns)".into(),
+                label: format!("pink-trombone, one voice ({peer:.0} ns)"),
+                colour: PALETTE[2],
+                points: level(peer),
+            },
+            Series {
+                label: format!("target: {TARGET_SHARE_OF_PEER} of it ({target:.0} ns)"),
                 colour: PALETTE[1],
-                points: vec![
-                    (0.0, TARGET_NS_PER_VOICE_SAMPLE),
-                    (max_voices, TARGET_NS_PER_VOICE_SAMPLE),
-                ],
+                points: level(target),
             },
         ],
     );
@@ -92,10 +103,11 @@ mod tests {
 
     #[test]
     fn the_benchmarks_csv_parses() {
-        let text = format!("{HEADER}\n1,1000.00,1000.00\n64,975.50,62432.00\n");
+        let text = format!("{HEADER}\n1,1000.00,1000.00,180.00\n64,975.50,62432.00,180.00\n");
         let rows = parse_sweep(&text).unwrap();
         assert_eq!(rows.len(), 2);
-        assert_eq!(rows[1], SweepRow { voices: 64, ns_per_voice_sample: 975.5 });
+        let want = SweepRow { voices: 64, ns_per_voice_sample: 975.5, peer_ns_per_sample: 180.0 };
+        assert_eq!(rows[1], want);
     }
 
     #[test]
@@ -103,9 +115,10 @@ mod tests {
         assert!(parse_sweep("").unwrap_err().contains("header"));
         assert!(parse_sweep("a,b,c\n1,2,3").unwrap_err().contains("header"));
         assert!(parse_sweep(HEADER).unwrap_err().contains("no rows"));
-        assert!(parse_sweep(&format!("{HEADER}\n1,x,3")).unwrap_err().contains("line 2"));
-        assert!(parse_sweep(&format!("{HEADER}\n1,2")).unwrap_err().contains("line 2"));
-        assert!(parse_sweep(&format!("{HEADER}\n0,2,3")).unwrap_err().contains("voices"));
-        assert!(parse_sweep(&format!("{HEADER}\n1,NaN,3")).unwrap_err().contains("finite"));
+        assert!(parse_sweep(&format!("{HEADER}\n1,x,3,4")).unwrap_err().contains("line 2"));
+        assert!(parse_sweep(&format!("{HEADER}\n1,2,3")).unwrap_err().contains("line 2"));
+        assert!(parse_sweep(&format!("{HEADER}\n0,2,3,4")).unwrap_err().contains("voices"));
+        assert!(parse_sweep(&format!("{HEADER}\n1,NaN,3,4")).unwrap_err().contains("finite"));
+        assert!(parse_sweep(&format!("{HEADER}\n1,2,3,-4")).unwrap_err().contains("finite"));
     }
 }

@@ -396,7 +396,7 @@ fn plot_bench_draws_the_benchmarks_csv_and_rejects_a_bad_one() {
     let csv = dir.join("voices.csv");
     std::fs::write(
         &csv,
-        "voices,ns_per_voice_sample,ns_per_sample\n1,700.0,700.0\n8,690.0,5520.0\n64,680.0,43520.0\n",
+        "voices,ns_per_voice_sample,ns_per_sample,peer_ns_per_sample\n1,700.0,700.0,180.0\n8,690.0,5520.0,180.0\n64,680.0,43520.0,180.0\n",
     )
     .unwrap();
     let png = dir.join("voices.png");
@@ -407,7 +407,11 @@ fn plot_bench_draws_the_benchmarks_csv_and_rejects_a_bad_one() {
     assert_eq!(entries(&dir), ["voices.csv", "voices.png"]);
 
     let bad = dir.join("bad.csv");
-    std::fs::write(&bad, "voices,ns_per_voice_sample,ns_per_sample\n8,fast,1\n").unwrap();
+    std::fs::write(
+        &bad,
+        "voices,ns_per_voice_sample,ns_per_sample,peer_ns_per_sample\n8,fast,1,2\n",
+    )
+    .unwrap();
     let out_png = dir.join("bad.png");
     let out = fulcrum(&["plot-bench", "--csv", s(&bad), "--out", s(&out_png)]);
     let stderr = String::from_utf8_lossy(&out.stderr);

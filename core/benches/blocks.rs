@@ -10,7 +10,8 @@
 //! 2. **Denormals**: the cost of a voice per 64-sample block while it sounds, while its
 //!    release decays and while its tube rings out, against its sustained cost.
 //! 3. **Cost per voice against the number of voices** (1 to 64, 128-sample blocks): the
-//!    table BENCHMARKS.md plots; written as CSV to `$FULCRUM_BENCH_CSV` if set.
+//!    table BENCHMARKS.md plots; written as CSV to `$FULCRUM_BENCH_CSV` if set, with the
+//!    peer's one voice timed in the same run.
 //! 4. **The peer in the same run**: one Fulcrum voice and the `pink-trombone` crate
 //!    rendering the same second of audio, best of several runs.
 //!
@@ -45,9 +46,13 @@ fn main() {
     if runs("voice_sweep") {
         let rows = voice_sweep(scale);
         if let Some(path) = std::env::var_os("FULCRUM_BENCH_CSV") {
-            let mut csv = String::from("voices,ns_per_voice_sample,ns_per_sample\n");
+            // The peer's one voice in the same run, for the target drawn as its ratio.
+            let (_, peer_ns) = one_voice_against_peer(scale);
+            let mut csv =
+                String::from("voices,ns_per_voice_sample,ns_per_sample,peer_ns_per_sample\n");
             for (n, per_voice) in &rows {
-                csv.push_str(&format!("{n},{per_voice:.2},{:.2}\n", per_voice * *n as f64));
+                let per_sample = per_voice * *n as f64;
+                csv.push_str(&format!("{n},{per_voice:.2},{per_sample:.2},{peer_ns:.2}\n"));
             }
             std::fs::write(&path, csv).expect("write the CSV");
             println!("wrote {}", path.to_string_lossy());
@@ -248,6 +253,18 @@ fn voice_sweep(scale: f64) -> Vec<(usize, f64)> {
 
 fn peer(scale: f64) {
     let samples = ((FS_HZ * scale) as usize).max(4096);
+    let (ours, theirs) = one_voice_against_peer(scale);
+    println!(
+        "peer, one voice, {samples} samples at 48 kHz, best of 5: Fulcrum {ours:.1} ns/sample, \
+         pink-trombone {theirs:.1} ns/sample: Fulcrum is {:.2} x faster",
+        theirs / ours
+    );
+}
+
+/// One Fulcrum voice and the peer rendering the same samples in 128-sample blocks, ns per
+/// sample, each the best of 5 runs.
+fn one_voice_against_peer(scale: f64) -> (f64, f64) {
+    let samples = ((FS_HZ * scale) as usize).max(4096);
     let mut fulcrum = sounding_engine(1);
     let mut trombone = pink_trombone();
     let mut buf = vec![0.0f32; samples];
@@ -265,9 +282,5 @@ fn peer(scale: f64) {
     };
     let ours = best(&mut |b| fulcrum.process(b));
     let theirs = best(&mut |b| trombone.synthesize(b));
-    println!(
-        "peer, one voice, {samples} samples at 48 kHz, best of 5: Fulcrum {ours:.1} ns/sample, \
-         pink-trombone {theirs:.1} ns/sample: Fulcrum is {:.2} x faster",
-        theirs / ours
-    );
+    (ours, theirs)
 }
