@@ -79,6 +79,22 @@ jack_running() {
 if ! jack_running; then
   rm -rf /dev/shm/jack-shm-registry /dev/shm/jack_* /dev/shm/jack-*
 fi
+# Runs the app on JACK with MIDI from port $1, records its first output for $3 s into $4,
+# checks that it is still running (named $2 in the logs), and stops it.
+record_app() {
+  "$app" -b jack --connect-jack-midi-input "$1" >"$out/$2.log" 2>&1 &
+  app_pid=$!
+  pids+=($app_pid)
+  wait_for "jack_lsp | grep -qi '^fulcrum:'" 120
+  jack_lsp >"$out/ports-$2.txt"
+  local port
+  port="$(grep -m1 -i '^fulcrum:.*_1$' "$out/ports-$2.txt")"
+  echo "recording $port"
+  jack_rec -f "$4" -d "$3" -b 16 "$port" >"$out/jack_rec-$2.log" 2>&1
+  alive "$app_pid" "$2"
+  kill "$app_pid"
+  wait "$app_pid" 2>/dev/null || true
+}
 # Synchronous: the dummy driver waits for every client's cycle, so a late cycle on a
 # loaded machine delays the graph instead of dropping audio from the recording (in the
 # default asynchronous mode the recording lost dozens of periods to xruns).
@@ -89,33 +105,15 @@ wait_for "jack_lsp" 10
 jack_midiseq seq 192000 0 57 96000 >"$out/midiseq.log" 2>&1 &
 pids+=($!)
 wait_for "jack_lsp | grep -q '^seq:'" 10
-"$app" -b jack --connect-jack-midi-input seq:out >"$out/standalone-jack.log" 2>&1 &
-app_pid=$!
-pids+=($app_pid)
-wait_for "jack_lsp | grep -qi '^fulcrum:'" 120
-jack_lsp >"$out/ports.txt"
-port="$(grep -m1 -i '^fulcrum:.*_1$' "$out/ports.txt")"
-echo "recording $port"
-jack_rec -f "$out/jack-recording.wav" -d 8 -b 16 "$port" >"$out/jack_rec.log" 2>&1
-alive "$app_pid" standalone-jack
+record_app seq:out standalone-jack 8 "$out/jack-recording.wav"
 "$venv/bin/python" tests/standalone/check_recording.py "$out/jack-recording.wav" 57 2.0
-kill "$app_pid"
-wait "$app_pid" 2>/dev/null || true
 
 echo "== JACK: an MPE phrase in (two member channels, a master bend), a recording out"
 "$venv/bin/python" tests/standalone/mpe_client.py mpe >"$out/mpe-client.log" 2>&1 &
 pids+=($!)
 wait_for "jack_lsp | grep -q '^mpe:out'" 30
-"$app" -b jack --connect-jack-midi-input mpe:out >"$out/standalone-mpe.log" 2>&1 &
-app_pid=$!
-pids+=($app_pid)
-wait_for "jack_lsp | grep -qi '^fulcrum:'" 120
-port="$(jack_lsp | grep -m1 -i '^fulcrum:.*_1$')"
-jack_rec -f "$out/mpe-recording.wav" -d 9 -b 16 "$port" >"$out/jack_rec-mpe.log" 2>&1
-alive "$app_pid" standalone-mpe
+record_app mpe:out standalone-mpe 9 "$out/mpe-recording.wav"
 "$venv/bin/python" tests/standalone/check_mpe_recording.py "$out/mpe-recording.wav"
-kill "$app_pid"
-wait "$app_pid" 2>/dev/null || true
 
 # What the app and the X server were doing when the editor's window did not appear.
 report_no_window() {

@@ -252,7 +252,7 @@ fn voice_sweep(scale: f64) -> Vec<(usize, f64)> {
 }
 
 fn peer(scale: f64) {
-    let samples = ((FS_HZ * scale) as usize).max(4096);
+    let samples = peer_samples(scale);
     let (ours, theirs) = one_voice_against_peer(scale);
     println!(
         "peer, one voice, {samples} samples at 48 kHz, best of 5: Fulcrum {ours:.1} ns/sample, \
@@ -261,10 +261,15 @@ fn peer(scale: f64) {
     );
 }
 
+/// Samples each side renders in [`one_voice_against_peer`].
+fn peer_samples(scale: f64) -> usize {
+    ((FS_HZ * scale) as usize).max(4096)
+}
+
 /// One Fulcrum voice and the peer rendering the same samples in 128-sample blocks, ns per
 /// sample, each the best of 5 runs.
 fn one_voice_against_peer(scale: f64) -> (f64, f64) {
-    let samples = ((FS_HZ * scale) as usize).max(4096);
+    let samples = peer_samples(scale);
     let mut fulcrum = sounding_engine(1);
     let mut trombone = pink_trombone();
     let mut buf = vec![0.0f32; samples];
