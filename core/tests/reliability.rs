@@ -529,11 +529,18 @@ fn a_held_vowel_keeps_its_pitch_and_formants_at_every_rate() {
 }
 
 /// Chords of four changing every 250 ms on eight voices for 12 s (each voice released,
-/// rung out and played again, over and over): every second must stay as loud as the
-/// first, and every chord must sound. A voice whose fold the release braked faster than
-/// the cycle tracker could follow used to stop for good: after 9 s of this scene the
-/// output had fallen from −16 to −59 dB, and the dead folds decayed into subnormal
-/// numbers that made each block 9 times slower.
+/// rung out and played again, over and over): every second must stay within 3 dB of the
+/// median second, and every chord must sound. A voice whose fold the release braked
+/// faster than the cycle tracker could follow used to stop for good: after 9 s of this
+/// scene the output had fallen from −16 to −59 dB, and the dead folds decayed into
+/// subnormal numbers that made each block 9 times slower.
+///
+/// The reference is the median, not the first second: the first is the quietest (no
+/// tails of earlier chords ring under it), and the notes of a chord four semitones apart
+/// have harmonics close enough to beat, so a second's level also depends on their phases.
+/// With the voices' noise seeded otherwise and nothing else changed, the first second
+/// ranged from −17.4 to −18.7 dB and the others from −15.0 to −18.1 dB, so that a
+/// bound on the difference from the first second failed for one seed of four.
 #[test]
 fn chords_played_over_and_over_keep_sounding() {
     let fs = 48_000.0;
@@ -568,8 +575,11 @@ fn chords_played_over_and_over_keep_sounding() {
     }
     let quietest = chord_db.iter().copied().fold(f64::INFINITY, f64::min);
     println!("seconds, dB: {second_db:.1?}; quietest chord {quietest:.1} dB");
+    let mut sorted = second_db.clone();
+    sorted.sort_by(f64::total_cmp);
+    let median = sorted[sorted.len() / 2];
     for (s, db) in second_db.iter().enumerate() {
-        assert!((db - second_db[0]).abs() < 3.0, "second {s}: {db:.1} dB vs {:.1}", second_db[0]);
+        assert!((db - median).abs() < 3.0, "second {s}: {db:.1} dB, the median {median:.1}");
     }
-    assert!(quietest > second_db[0] - 6.0, "a chord fell to {quietest:.1} dB");
+    assert!(quietest > median - 6.0, "a chord fell to {quietest:.1} dB");
 }

@@ -13,22 +13,34 @@ impl Noise {
         Self { state: if seed == 0 { 0x9E37_79B9_7F4A_7C15 } else { seed } }
     }
 
-    /// Uniform in [−1, 1).
+    /// The next 64 bits of the generator.
     #[inline]
-    pub fn uniform(&mut self) -> f64 {
+    fn next_bits(&mut self) -> u64 {
         self.state ^= self.state >> 12;
         self.state ^= self.state << 25;
         self.state ^= self.state >> 27;
-        let bits = self.state.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11;
+        self.state.wrapping_mul(0x2545_F491_4F6C_DD1D)
+    }
+
+    /// Uniform in [−1, 1).
+    #[inline]
+    pub fn uniform(&mut self) -> f64 {
+        let bits = self.next_bits() >> 11;
         (bits as f64) * (2.0 / (1u64 << 53) as f64) - 1.0
     }
 
-    /// Zero mean, unit variance, approximately Gaussian (sum of four uniforms).
+    /// Zero mean, unit variance, approximately Gaussian: the sum of four uniforms
+    /// (Irwin-Hall), each the 16 bits of one quarter of a single draw, so that a sample of
+    /// noise costs one step of the generator. Its resolution, 2⁻¹⁵ of a uniform, lies
+    /// 90 dB below its spread.
     #[inline]
     pub fn gaussian(&mut self) -> f64 {
-        // Each uniform on [−1, 1) has variance 1/3; four of them, 4/3.
-        (self.uniform() + self.uniform() + self.uniform() + self.uniform())
-            * 0.866_025_403_784_438_6
+        let bits = self.next_bits();
+        let sum =
+            (bits & 0xFFFF) + ((bits >> 16) & 0xFFFF) + ((bits >> 32) & 0xFFFF) + (bits >> 48);
+        // Each uniform, (k + ½)/2¹⁵ − 1 for k in 0…2¹⁶ − 1, has mean 0 and variance 1/3;
+        // four of them, 4/3.
+        ((sum as f64 + 2.0) * (2.0 / 65_536.0) - 4.0) * 0.866_025_403_784_438_6
     }
 }
 
@@ -45,7 +57,11 @@ mod tests {
         let var = xs.iter().map(|x| x * x).sum::<f64>() / xs.len() as f64;
         assert!(mean.abs() < 0.01 && (var - 1.0 / 3.0).abs() < 0.01, "{mean} {var}");
         let g: Vec<f64> = (0..100_000).map(|_| n.gaussian()).collect();
+        let gm = g.iter().sum::<f64>() / g.len() as f64;
         let gv = g.iter().map(|x| x * x).sum::<f64>() / g.len() as f64;
-        assert!((gv - 1.0).abs() < 0.02, "{gv}");
+        // Irwin-Hall of four: kurtosis 3 − 6/(5·4) = 2.7 (a Gaussian's is 3).
+        let gk = g.iter().map(|x| x.powi(4)).sum::<f64>() / g.len() as f64;
+        assert!(gm.abs() < 0.01 && (gv - 1.0).abs() < 0.02, "{gm} {gv}");
+        assert!((gk - 2.7).abs() < 0.05, "{gk}");
     }
 }

@@ -70,12 +70,12 @@ impl Simd {
         waves_out: (&mut [f32], &mut [f32]),
     ) {
         match self {
-            Self::Baseline => scatter_lanes::<false>(k, t, waves_in, waves_out),
+            Self::Baseline => scatter_lanes::<false>(0, k, t, waves_in, waves_out),
             #[cfg(target_arch = "x86_64")]
             // SAFETY: an `Avx2Fma` exists only where `best_available` detected AVX2 and FMA.
             Self::Avx2Fma(_) => unsafe { scatter_avx2_fma(k, t, waves_in, waves_out) },
             #[cfg(not(target_arch = "x86_64"))]
-            Self::Avx2Fma(_) => scatter_lanes::<false>(k, t, waves_in, waves_out),
+            Self::Avx2Fma(_) => scatter_lanes::<false>(0, k, t, waves_in, waves_out),
         }
     }
 
@@ -103,21 +103,36 @@ fn mul_add<const FMA: bool>(a: f32, b: f32, c: f32) -> f32 {
     if FMA { a.mul_add(b, c) } else { a * b + c }
 }
 
-/// The loop of [`Simd::scatter`], written so that the compiler puts it in lanes (every
-/// slice cut to one length first: no bounds checks in the loop), at whatever width the
-/// calling function is compiled for.
+/// Junctions scattered per iteration of the AVX2 loop, one register. A tube lays its
+/// junctions out in whole groups of this many, so the scalar remainder of
+/// [`scatter_lanes`] runs only for other callers.
+pub const SCATTER_GROUP: usize = 8;
+
+/// The common length of [`Simd::scatter`]'s slices.
+#[inline(always)]
+fn scatter_len(k: &[f32], t: &[f32], waves_in: (&[f32], &[f32]), out: (&[f32], &[f32])) -> usize {
+    k.len()
+        .min(t.len())
+        .min(waves_in.0.len())
+        .min(waves_in.1.len())
+        .min(out.0.len())
+        .min(out.1.len())
+}
+
+/// The loop of [`Simd::scatter`] from junction `from` on, written so that the compiler
+/// puts it in lanes at whatever width the calling function is compiled for (the
+/// baseline's four SSE lanes): the whole loop there, the remainder after the AVX2
+/// groups. Each junction's sums are the same as in the groups.
 #[inline(always)]
 fn scatter_lanes<const FMA: bool>(
+    from: usize,
     k: &[f32],
     t: &[f32],
     (from_left, from_right): (&[f32], &[f32]),
     (to_right, to_left): (&mut [f32], &mut [f32]),
 ) {
-    let m = k.len().min(t.len()).min(from_left.len()).min(from_right.len());
-    let m = m.min(to_right.len()).min(to_left.len());
-    let (k, t, from_left, from_right) = (&k[..m], &t[..m], &from_left[..m], &from_right[..m]);
-    let (to_right, to_left) = (&mut to_right[..m], &mut to_left[..m]);
-    for j in 0..m {
+    let m = scatter_len(k, t, (from_left, from_right), (to_right, to_left));
+    for j in from..m {
         let (f, b, kj, tj) = (from_left[j], from_right[j], k[j], t[j]);
         to_right[j] = mul_add::<FMA>(tj, f, -(kj * b));
         to_left[j] = mul_add::<FMA>(kj, f, tj * b);
@@ -176,6 +191,12 @@ fn dot_sse2(a: &[f32], b: &[f32]) -> f32 {
     finish_dot(core::array::from_fn(|i| acc[i] + acc[i + 8]), a, b, whole)
 }
 
+/// [`Simd::scatter`] with AVX2 and FMA: [`SCATTER_GROUP`] junctions per iteration in one
+/// AVX register, each output one multiply and one fused multiply-add, as the scalar
+/// `mul_add` sums.
+///
+/// # Safety
+/// The CPU must have AVX2 and FMA.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 unsafe fn scatter_avx2_fma(
@@ -184,7 +205,27 @@ unsafe fn scatter_avx2_fma(
     waves_in: (&[f32], &[f32]),
     waves_out: (&mut [f32], &mut [f32]),
 ) {
-    scatter_lanes::<true>(k, t, waves_in, waves_out);
+    use core::arch::x86_64::{
+        _mm256_fmadd_ps, _mm256_fmsub_ps, _mm256_loadu_ps, _mm256_mul_ps, _mm256_storeu_ps,
+    };
+    let m = scatter_len(k, t, waves_in, (&*waves_out.0, &*waves_out.1));
+    let whole = m / SCATTER_GROUP * SCATTER_GROUP;
+    let (f, b) = (waves_in.0.as_ptr(), waves_in.1.as_ptr());
+    let (right, left) = (waves_out.0.as_mut_ptr(), waves_out.1.as_mut_ptr());
+    // SAFETY: the caller's CPU has AVX2 and FMA; every load and store touches indices
+    // below `whole ≤ m`, within every slice, and the outputs are `&mut`, apart from the
+    // inputs.
+    unsafe {
+        for i in (0..whole).step_by(SCATTER_GROUP) {
+            let (kj, tj) = (_mm256_loadu_ps(k.as_ptr().add(i)), _mm256_loadu_ps(t.as_ptr().add(i)));
+            let (fj, bj) = (_mm256_loadu_ps(f.add(i)), _mm256_loadu_ps(b.add(i)));
+            // t·f − (k·b) and k·f + (t·b), one rounding of the product in brackets and one
+            // of the fused sum: `mul_add(t, f, −(k·b))` and `mul_add(k, f, t·b)`.
+            _mm256_storeu_ps(right.add(i), _mm256_fmsub_ps(tj, fj, _mm256_mul_ps(kj, bj)));
+            _mm256_storeu_ps(left.add(i), _mm256_fmadd_ps(kj, fj, _mm256_mul_ps(tj, bj)));
+        }
+    }
+    scatter_lanes::<true>(whole, k, t, waves_in, waves_out);
 }
 
 /// [`Simd::dot`] with AVX2 and FMA: two AVX registers of eight partial sums.

@@ -64,12 +64,16 @@ pub(super) struct Controls {
     gain_db: Glide,
     bend: Glide,
     mod_wheel: Glide,
-    /// The fold as it stands at the end of the period.
+    /// The fold as it stands at the start and at the end of the period.
+    glottis_start: GlottisParams,
     glottis_end: GlottisParams,
     /// The phonation threshold of the fold at the end of the period, Pa.
     threshold_pa: f64,
     /// Whether the fold's parameters move in this period.
     glottis_moves: bool,
+    /// The epoch of the fold while it stands still (see
+    /// [`VoiceControls::glottis_epoch`]): a new one after each period it moved in.
+    glottis_epoch: u64,
     /// The linear output gain at the start and end of the period.
     gain: (f64, f64),
 }
@@ -105,9 +109,11 @@ impl Controls {
             gain_db: g(Param::Gain),
             bend: wheel(0.0),
             mod_wheel: wheel(0.0),
+            glottis_start: patch.glottis,
             glottis_end: patch.glottis,
             threshold_pa: phonation_threshold_pa(&patch.glottis),
             glottis_moves: false,
+            glottis_epoch: VoiceControls::MOVING + 1,
             gain: (gain, gain),
         }
     }
@@ -141,8 +147,11 @@ impl Controls {
                 // The rows and the fold's fields are the same quantities.
                 *end.slot(id) = glide.end();
             }
+            self.glottis_start = self.glottis_end;
             self.glottis_end = end;
             self.threshold_pa = phonation_threshold_pa(&end);
+        } else if self.glottis_moves {
+            self.glottis_epoch += 1;
         }
         self.glottis_moves = moves;
         self.breathiness.advance(patch.breathiness);
@@ -165,21 +174,39 @@ impl Controls {
         }
     }
 
+    /// Whether every control that [`sample`](Self::sample) reads stands still in this
+    /// period: then every sample of it has the same controls.
+    pub(super) fn is_still(&self) -> bool {
+        !self.glottis_moves
+            && self.gain.0 == self.gain.1
+            && [
+                &self.bend,
+                &self.mod_wheel,
+                &self.breathiness,
+                &self.vibrato_rate_hz,
+                &self.vibrato_depth_cents,
+            ]
+            .iter()
+            .all(|g| g.is_still())
+    }
+
     /// The controls of the sample `fraction` (0 exclusive to 1 inclusive) of the way
     /// through the period, for `patch`.
     #[inline]
     pub(super) fn sample(&self, fraction: f64, patch: &Patch) -> (VoiceControls, f64) {
         let glottis = if self.glottis_moves {
-            let mut g = self.glottis_end;
-            for (id, glide) in ParamId::ALL.into_iter().zip(&self.glottis) {
-                *g.slot(id) = glide.at(fraction);
-            }
-            g
+            // Each row's glide ramps from its start to its end (`Glide::at`).
+            GlottisParams::lerp(&self.glottis_start, &self.glottis_end, fraction)
         } else {
             self.glottis_end
         };
         let voice = VoiceControls {
             glottis,
+            glottis_epoch: if self.glottis_moves {
+                VoiceControls::MOVING
+            } else {
+                self.glottis_epoch
+            },
             threshold_pa: self.threshold_pa,
             bend_semitones: self.bend.at(fraction) * patch.bend_range_semitones,
             mod_depth_cents: self.mod_wheel.at(fraction) * MOD_WHEEL_DEPTH_CENTS,

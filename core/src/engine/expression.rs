@@ -410,6 +410,8 @@ impl NoteExpr {
     pub(super) fn controls(&self, c: &VoiceControls, fraction: f64) -> VoiceControls {
         let (a, b) = (&self.start, &self.end);
         let mut v = *c;
+        // The note's own offsets ramp on every sample.
+        v.glottis_epoch = VoiceControls::MOVING;
         v.glottis.ps_pa = lerp(a.ps_pa, b.ps_pa, fraction);
         v.glottis.x0_m = lerp(a.x0_m, b.x0_m, fraction);
         v.glottis.r = lerp(a.r, b.r, fraction);

@@ -565,12 +565,24 @@ impl Engine {
             Out::Mono(o) => o.len(),
             Out::Stereo(l, _) => l.len(),
         };
-        let mut controls = [(SILENT_CONTROLS, 1.0); CONTROL_PERIOD];
-        for (i, c) in controls[..n].iter_mut().enumerate() {
-            let fraction = (offset + i + 1) as f64 / CONTROL_PERIOD as f64;
-            *c = self.controls.sample(fraction, &self.patch);
-        }
-        let controls = &controls[..n];
+        // One set of controls for the whole call when none of them moves in this period
+        // (every sample's would be the same), else one per sample; `stride` picks.
+        let still;
+        let moving: [_; CONTROL_PERIOD];
+        let (controls, stride): (&[(VoiceControls, f64)], usize) = if self.controls.is_still() {
+            still = [self.controls.sample(1.0, &self.patch)];
+            (&still, 0)
+        } else {
+            moving = core::array::from_fn(|i| {
+                let fraction = (offset + i + 1) as f64 / CONTROL_PERIOD as f64;
+                if i < n {
+                    self.controls.sample(fraction, &self.patch)
+                } else {
+                    (SILENT_CONTROLS, 1.0)
+                }
+            });
+            (&moving[..n], 1)
+        };
         let mut frames = [ScopeFrame::default(); CONTROL_PERIOD];
         let p = &self.patch;
         let focus = if O::ACTIVE { self.focus() } else { None };
@@ -585,7 +597,8 @@ impl Engine {
         }
         let notes = &self.notes;
         for lanes in awake[..n_awake].chunks_mut(LANES) {
-            for (s, ((c, _), f)) in controls.iter().zip(&mut frames).enumerate() {
+            for (s, f) in frames[..n].iter_mut().enumerate() {
+                let (c, _) = &controls[s * stride];
                 let fraction = (offset + s + 1) as f64 / CONTROL_PERIOD as f64;
                 let ys = tick_lanes(lanes, p, c, notes, fraction, |i, v| {
                     if focus == Some(i) {
@@ -609,8 +622,8 @@ impl Engine {
             }
         }
         let write = |out: &mut [f32], y: &[f64; CONTROL_PERIOD]| {
-            for ((o, (_, gain)), y) in out.iter_mut().zip(controls).zip(y) {
-                *o = output_sample(*gain, *y) as f32;
+            for (s, (o, y)) in out.iter_mut().zip(y).enumerate() {
+                *o = output_sample(controls[s * stride].1, *y) as f32;
             }
         };
         match out {
@@ -653,6 +666,7 @@ const _: () = assert!(MAX_VOICES <= 64);
 /// Placeholder controls of a sample not rendered.
 const SILENT_CONTROLS: VoiceControls = VoiceControls {
     glottis: crate::glottis::GlottisParams::fig3(),
+    glottis_epoch: VoiceControls::MOVING,
     threshold_pa: 0.0,
     bend_semitones: 0.0,
     mod_depth_cents: 0.0,

@@ -41,6 +41,8 @@ pub(crate) struct Aero {
     pub a2_contact_m2: f64,
     /// sqrt(2·Ps/(kt·ρ)), m/s: the particle velocity of eq. (13).
     pub flow_velocity_m_per_s: f64,
+    /// 2/(kt·ρ), m³/kg: the velocity's square per Pa of Ps.
+    velocity2_per_pa: f64,
 }
 
 impl Aero {
@@ -49,13 +51,15 @@ impl Aero {
             Contact::Paper => 1.0,
             Contact::Sealed => 0.0,
         };
+        let velocity2_per_pa = 2.0 / (p.kt * p.rho_kg_per_m3);
         Self {
             two_l_m: 2.0 * p.l_m,
             x01_m: p.x01_m,
             x02_m: p.x02_m,
             a1_contact_m2: leak * 2.0 * p.l_m * p.x01_m,
             a2_contact_m2: leak * 2.0 * p.l_m * p.x02_m,
-            flow_velocity_m_per_s: (2.0 * p.ps_pa / (p.kt * p.rho_kg_per_m3)).sqrt(),
+            flow_velocity_m_per_s: (p.ps_pa * velocity2_per_pa).sqrt(),
+            velocity2_per_pa,
         }
     }
 
@@ -63,7 +67,7 @@ impl Aero {
     /// result is identical to building anew).
     #[inline]
     pub(crate) fn set_pressure(&mut self, p: &GlottisParams) {
-        self.flow_velocity_m_per_s = (2.0 * p.ps_pa / (p.kt * p.rho_kg_per_m3)).sqrt();
+        self.flow_velocity_m_per_s = (p.ps_pa * self.velocity2_per_pa).sqrt();
     }
 
     /// Eq. (5)₁: the entry area A1 for an entry displacement X1, m².

@@ -316,6 +316,15 @@ impl Glottis {
         Ok(())
     }
 
+    /// Puts back a state taken with [`state`](Self::state): [`advance`](Self::advance)
+    /// changes nothing else, so a caller that retries a step from its start needs only
+    /// this.
+    #[inline]
+    pub(crate) const fn restore_state(&mut self, (x1_m, v_m_per_s): (f64, f64)) {
+        self.x1_m = x1_m;
+        self.v_m_per_s = v_m_per_s;
+    }
+
     /// Rounds a displacement below 1e−30 m and a velocity below 1e−27 m/s to exactly 0.
     /// A fold braked to a standstill over a long release would otherwise decay into
     /// subnormal numbers, which cost many times normal ones on x86; nothing physical is
@@ -366,10 +375,26 @@ impl Glottis {
     /// stage waits on the previous acceleration through one multiply-add, not two.
     #[inline(always)]
     pub fn advance(&mut self, h_s: f64) -> GlottalSample {
+        self.advance_from(h_s, self.acceleration_now())
+    }
+
+    /// [`advance`](Self::advance) from the acceleration at the current state,
+    /// `a_m_per_s2` (the first stage, from [`acceleration_now`](Self::acceleration_now)):
+    /// a caller that has just evaluated it for [`switches_at`](Self::switches_at) does
+    /// not evaluate it twice.
+    #[inline(always)]
+    pub fn advance_from(&mut self, h_s: f64, a_m_per_s2: f64) -> GlottalSample {
         match self.model {
-            Model::Seesaw => self.advance_with::<false>(h_s),
-            Model::SurfaceWave => self.advance_with::<true>(h_s),
+            Model::Seesaw => self.advance_with::<false>(h_s, a_m_per_s2),
+            Model::SurfaceWave => self.advance_with::<true>(h_s, a_m_per_s2),
         }
+    }
+
+    /// Ẍ1 at the current state, m/s² (eq. 1).
+    #[inline(always)]
+    pub fn acceleration_now(&self) -> f64 {
+        let beta = self.lines.damping_per_s(self.drive_per_s);
+        self.lines.acceleration(self.x1_m, self.v_m_per_s, beta)
     }
 
     /// [`advance`](Self::advance) with the exit law's stage (see
@@ -377,12 +402,11 @@ impl Glottis {
     /// back and its Ẋ1 on the one before, which is what lets the X1 part of a stage run
     /// ahead of the previous one's end.
     #[inline(always)]
-    fn advance_with<const EXIT_MOVES_WITH_V: bool>(&mut self, h_s: f64) -> GlottalSample {
+    fn advance_with<const EXIT_MOVES_WITH_V: bool>(&mut self, h_s: f64, a1: f64) -> GlottalSample {
         let (h, hh, h6) = (h_s, 0.5 * h_s, h_s * (1.0 / 6.0));
         let (x, v) = (self.x1_m, self.v_m_per_s);
         let lines = &self.lines;
         let beta = lines.damping_per_s(self.drive_per_s);
-        let a1 = lines.acceleration_of::<EXIT_MOVES_WITH_V>(x, v, beta);
         let (x2, v2) = (x + hh * v, v + hh * a1);
         let a2 = lines.acceleration_of::<EXIT_MOVES_WITH_V>(x2, v2, beta);
         let (x3, v3) = (x2 + hh * hh * a1, v + hh * a2);
@@ -405,8 +429,14 @@ impl Glottis {
     /// the last two the force is continuous but its slope is not.
     #[inline]
     pub fn switches(&self) -> [(f64, f64); SWITCHES] {
+        self.switches_at(self.acceleration_now())
+    }
+
+    /// [`switches`](Self::switches) with the acceleration at the current state already
+    /// known, `a` ([`acceleration_now`](Self::acceleration_now)).
+    #[inline(always)]
+    pub fn switches_at(&self, a: f64) -> [(f64, f64); SWITCHES] {
         let (x1, v) = (self.x1_m, self.v_m_per_s);
-        let a = self.lines.acceleration(x1, v, self.lines.damping_per_s(self.drive_per_s));
         let dx2dt = match self.model {
             Model::Seesaw => -self.params.r * v,
             Model::SurfaceWave => v - self.params.tau_s * a,

@@ -127,6 +127,29 @@ impl GlottisParams {
         }
     }
 
+    /// Every parameter `w` of the way from `a` to `b`: `a + (b − a)·w` each (exactly
+    /// `a` where the two are equal). The control layer's per-sample ramp of a gliding
+    /// fold, written out field by field so that it costs thirteen multiply-adds.
+    #[inline]
+    pub(crate) fn lerp(a: &Self, b: &Self, w: f64) -> Self {
+        let l = |x: f64, y: f64| x + (y - x) * w;
+        Self {
+            m_kg: l(a.m_kg, b.m_kg),
+            b_n_s_per_m: l(a.b_n_s_per_m, b.b_n_s_per_m),
+            k_n_per_m: l(a.k_n_per_m, b.k_n_per_m),
+            l_m: l(a.l_m, b.l_m),
+            rho_kg_per_m3: l(a.rho_kg_per_m3, b.rho_kg_per_m3),
+            ps_pa: l(a.ps_pa, b.ps_pa),
+            x01_m: l(a.x01_m, b.x01_m),
+            x02_m: l(a.x02_m, b.x02_m),
+            x0_m: l(a.x0_m, b.x0_m),
+            r: l(a.r, b.r),
+            kt: l(a.kt, b.kt),
+            sm_m2: l(a.sm_m2, b.sm_m2),
+            tau_s: l(a.tau_s, b.tau_s),
+        }
+    }
+
     pub(crate) fn slot(&mut self, id: ParamId) -> &mut f64 {
         match id {
             ParamId::M => &mut self.m_kg,

@@ -82,8 +82,9 @@ pub const MAX_MOVE_SECTIONS: usize = 1;
 const FIRST_SECTION_FADE: f64 = 0.25;
 
 /// Junctions scattered per group of SIMD lanes: eight f32 lanes of AVX2, two groups of
-/// four of SSE2.
-const JUNCTION_GROUP: usize = 8;
+/// four of SSE2 (the scattering's own group, so that no junction is left to its scalar
+/// remainder).
+const JUNCTION_GROUP: usize = crate::dsp::simd::SCATTER_GROUP;
 
 /// The tube's physical parameters.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -3,17 +3,19 @@
 //! many of them.
 
 mod envelope;
+mod modulation;
 mod patch;
 pub mod source;
 
 pub use envelope::{Envelope, Stage};
+use modulation::{Modulation, ModulationInputs};
 pub use patch::{MAX_VOICES, Patch, VoiceMode};
 pub use source::{
     Coupling, Drive, MAX_OVERSAMPLING, Quality, SourceControl, SourceSettings, Steps, VoiceSource,
     phonation_threshold_pa,
 };
 
-use crate::dsp::{DelayLine, Noise, OnePole, fastmath};
+use crate::dsp::{DelayLine, Noise, OnePole};
 use crate::glottis::{ConfigError, Contact, GlottisParams, Model, ParamId};
 use crate::tract::{Tract, TractError, TractKind};
 use crate::vowel::Vowel;
@@ -25,8 +27,12 @@ use core::fmt;
 /// scale and a chord has headroom.
 pub const OUTPUT_FULL_SCALE_PA: f64 = 2.0;
 
-/// Exponent of the glottal length's fall with pitch, `L ∝ f0^−1.5` (see [`Voice::tick`]).
-const LEVEL_EXPONENT: f64 = 1.5;
+/// `x^1.5`, the glottal length's fall with pitch, `L ∝ f0^−1.5` (see [`Voice::tick`]),
+/// as `x·√x`: a square root instead of `powf`, on every sample of a gliding K or M.
+#[inline]
+fn level_power(x: f64) -> f64 {
+    x * x.sqrt()
+}
 
 /// Largest magnitude the engine ever outputs, relative to full scale: 16 is +24 dBFS.
 /// A safety limit far above any sound the physics makes (a default voice peaks near
@@ -238,24 +244,15 @@ impl Tracts {
     }
 }
 
-/// Per-cycle random perturbations (jitter of the pitch, shimmer of the pressure): unit
-/// random draws renewed once per period of the note and smoothed over one period, scaled
-/// by the patch's jitter and shimmer as they are on each sample (so a move of either acts
-/// at once).
-#[derive(Clone, Copy, Debug)]
-struct Perturbation {
-    phase: f64,
-    jitter: OnePole,
-    shimmer: OnePole,
-    jitter_target: f64,
-    shimmer_target: f64,
-}
-
 /// The continuous controls a voice reads on every sample (already smoothed).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct VoiceControls {
     /// The fold; its `ps_pa` is the pressure of a note at full velocity.
     pub glottis: GlottisParams,
+    /// Names `glottis` while it stands still: samples with the same epoch, other than
+    /// [`MOVING`](Self::MOVING), carry the same fold, so a voice hands it to its source
+    /// once and sets only the pressure on the samples after.
+    pub glottis_epoch: u64,
     /// The fold's phonation threshold ([`phonation_threshold_pa`]), Pa.
     pub threshold_pa: f64,
     /// Pitch bend, semitones.
@@ -271,10 +268,15 @@ pub struct VoiceControls {
 }
 
 impl VoiceControls {
+    /// The epoch of a fold that may change on every sample: the voice applies it on
+    /// every sample.
+    pub const MOVING: u64 = 0;
+
     /// The controls of a patch standing still, with the wheels at rest.
     pub fn of(patch: &Patch) -> Self {
         Self {
             glottis: patch.glottis,
+            glottis_epoch: Self::MOVING,
             threshold_pa: phonation_threshold_pa(&patch.glottis),
             bend_semitones: 0.0,
             mod_depth_cents: 0.0,
@@ -347,7 +349,8 @@ pub struct Voice {
     length_pending: bool,
     envelope: Envelope,
     noise: Noise,
-    perturbation: Perturbation,
+    /// Bend, vibrato, jitter and shimmer, at control rate.
+    modulation: Modulation,
     /// States of the aspiration band-pass (high-pass, low-pass).
     aspiration_state: (f64, f64),
     /// The note held or last held.
@@ -360,8 +363,6 @@ pub struct Voice {
     /// Whether the held note's pressure was above the phonation threshold on the last
     /// sample: a fold that fell silent below it is started again when it rises above.
     voiced: bool,
-    since_note_on_s: f64,
-    vibrato_phase: f64,
     /// Order of the last note-on, for stealing.
     age: u64,
     /// Samples in a row that the idle voice's tract has been below [`DORMANT_PA`].
@@ -371,6 +372,13 @@ pub struct Voice {
     /// The glottal length for the level across the range, kept from the last sample with
     /// its inputs (K, M, L, base pitch): it changes only while one of them glides.
     level_cache: LevelCache,
+    /// The epoch of the fold the source was last handed (see
+    /// [`VoiceControls::glottis_epoch`]); [`VoiceControls::MOVING`] after anything else
+    /// set the source's parameters.
+    applied_epoch: u64,
+    /// Whether the sounding and the outgoing tract take this sample's flow at the
+    /// source's own rate (see [`takes_own_rate`]), from its start to its end.
+    own_rate: (bool, bool),
     /// The latency of the slowest setting, host samples: every setting's output is padded
     /// to it (see [`delay_samples`](Self::delay_samples)).
     latency: u32,
@@ -381,6 +389,8 @@ pub struct Voice {
 struct LevelCache {
     inputs: (f64, f64, f64, f64),
     l_m: f64,
+    /// `l_m` over the patch's L.
+    ratio: f64,
 }
 
 /// Below this output (Pa) for [`DORMANT_SAMPLES`] in a row, an idle voice stops ticking.
@@ -398,7 +408,6 @@ impl Voice {
         let mut tracts = Tracts::new(fs_hz, patch.vowel_a, patch.tract_length_cm, patch)?;
         tracts.set_morph(patch.vowel_a, patch.vowel_b, patch.morph);
         tracts.catch_up_morph(slot_of(patch.tract, 0));
-        let period_s = 0.01;
         let mut voice = Self {
             fs_hz,
             source,
@@ -411,28 +420,22 @@ impl Voice {
             tract_fade: 0.0,
             envelope: Envelope::new(patch.attack_s, patch.release_s, fs_hz),
             noise: Noise::new(seed),
-            perturbation: Perturbation {
-                phase: 0.0,
-                jitter: OnePole::new(0.0, period_s, fs_hz),
-                shimmer: OnePole::new(0.0, period_s, fs_hz),
-                jitter_target: 0.0,
-                shimmer_target: 0.0,
-            },
+            modulation: Modulation::new(fs_hz),
             aspiration_state: (0.0, 0.0),
             key: None,
             pitch: OnePole::new(440.0, patch.glide_s, fs_hz),
             pitch_target_hz: 440.0,
             velocity_scale: 1.0,
             voiced: false,
-            since_note_on_s: 0.0,
-            vibrato_phase: 0.0,
             age: 0,
             quiet_samples: DORMANT_SAMPLES,
             aspiration_coefficients: (
                 1.0 - (-TAU * ASPIRATION_BAND_HZ.0 * (1.0 / fs_hz)).exp(),
                 1.0 - (-TAU * ASPIRATION_BAND_HZ.1 * (1.0 / fs_hz)).exp(),
             ),
-            level_cache: LevelCache { inputs: (f64::NAN, 0.0, 0.0, 0.0), l_m: 0.0 },
+            level_cache: LevelCache { inputs: (f64::NAN, 0.0, 0.0, 0.0), l_m: 0.0, ratio: 1.0 },
+            applied_epoch: VoiceControls::MOVING,
+            own_rate: (false, false),
             latency: 0,
         };
         voice.latency = voice.slowest_setting_delay_samples().round() as u32;
@@ -606,6 +609,7 @@ impl Voice {
     /// from its current state, so a steal or a legato note has no click.
     pub fn note_on(&mut self, key: u8, velocity: f64, patch: &Patch, age: u64, glide: bool) {
         let hz = midi_to_hz(f64::from(key));
+        self.applied_epoch = VoiceControls::MOVING;
         if !glide || self.envelope.stage() == Stage::Idle {
             self.pitch.set(hz);
         }
@@ -615,14 +619,13 @@ impl Voice {
         let v = velocity.clamp(0.0, 1.0);
         self.velocity_scale = 1.0 - sensitivity * (1.0 - v);
         if self.envelope.stage() == Stage::Idle {
-            self.since_note_on_s = 0.0;
-            self.vibrato_phase = 0.0;
+            self.modulation.start_note();
             let threshold = self.threshold_pa(patch, phonation_threshold_pa(&patch.glottis));
             let ps_pa = patch.glottis.ps_pa * self.velocity_scale;
             self.voiced = ps_pa > threshold;
             self.source.start(source::target_amplitude_m(ps_pa - threshold));
         } else if !glide {
-            self.since_note_on_s = 0.0;
+            self.modulation.restart_vibrato_delay();
         }
         self.key = Some(key);
         self.age = age;
@@ -657,6 +660,7 @@ impl Voice {
     /// Applies the patch's settings that are not smoothed per sample (see
     /// [`VoiceSettings`]). Never allocates.
     pub fn apply(&mut self, s: &VoiceSettings) {
+        self.applied_epoch = VoiceControls::MOVING;
         self.source.set_model(s.model);
         self.source.set_drive(s.drive);
         if s.quality != self.source.settings().quality {
@@ -796,8 +800,6 @@ impl Voice {
         }
         self.quiet_samples = 0;
         let level = self.envelope.tick();
-        let dt = 1.0 / self.fs_hz;
-        self.since_note_on_s += dt;
 
         // Pitch: note (or the fold's own √(K/M)/2π in a drone), bend, vibrato, jitter.
         let base_hz = if patch.drone {
@@ -805,18 +807,18 @@ impl Voice {
         } else {
             self.pitch.next(self.pitch_target_hz)
         };
-        let vibrato_in = if patch.vibrato_delay_s > 0.0 {
-            (self.since_note_on_s / patch.vibrato_delay_s).min(1.0)
-        } else {
-            1.0
+        let inputs = || ModulationInputs {
+            base_hz,
+            bend_semitones: controls.bend_semitones,
+            vibrato_rate_hz: controls.vibrato_rate_hz,
+            vibrato_depth_cents: controls.vibrato_depth_cents,
+            mod_depth_cents: controls.mod_depth_cents,
+            vibrato_delay_s: patch.vibrato_delay_s,
+            jitter: patch.jitter,
+            shimmer_db: patch.shimmer_db,
         };
-        self.vibrato_phase = (self.vibrato_phase + controls.vibrato_rate_hz * dt).fract();
-        let vibrato_cents = (controls.vibrato_depth_cents * vibrato_in + controls.mod_depth_cents)
-            * fastmath::sin_turns(self.vibrato_phase);
-        let (jitter, shimmer) = self.perturb(base_hz, patch, dt);
-        let f0_hz = base_hz
-            * fastmath::exp2((controls.bend_semitones * 100.0 + vibrato_cents) / 1200.0)
-            * (1.0 + jitter);
+        let (pitch_factor, shimmer) = self.modulation.next(inputs, &mut self.noise);
+        let f0_hz = base_hz * pitch_factor;
 
         // Pressure: Ps as it is now, at the note's velocity, shaped by the envelope
         // (U ∝ √Ps, so Ps ∝ level² makes the flow follow the level), with shimmer. The
@@ -832,8 +834,6 @@ impl Voice {
             self.source.start(swing_m);
         }
         self.voiced = voiced;
-        let mut glottis = controls.glottis;
-        glottis.ps_pa = ps_pa;
         // Level across the range: transposing time makes dU/dt, and so the radiated
         // pressure, grow as f0 at a fixed flow, and the tube's formants add more for high
         // notes. The length of glottis that carries the flow scales as f0^−1.5 instead
@@ -841,26 +841,46 @@ impl Voice {
         // on A2/A1, so the motion is unchanged): the fold speaks at its own size at its
         // own pitch √(K/M)/2π, and the level through the tube rises about 10 dB over four
         // octaves, as the loudness of a singer's range does (the voice range profile).
-        let inputs = (glottis.k_n_per_m, glottis.m_kg, glottis.l_m, base_hz);
-        if inputs != self.level_cache.inputs {
-            let own_hz = (glottis.k_n_per_m / glottis.m_kg).sqrt() / TAU;
-            let l_m = (glottis.l_m * (own_hz / base_hz.max(1.0)).powf(LEVEL_EXPONENT))
+        let g = &controls.glottis;
+        let inputs = (g.k_n_per_m, g.m_kg, g.l_m, base_hz);
+        let level_moved = inputs != self.level_cache.inputs;
+        if level_moved {
+            let own_hz = (g.k_n_per_m / g.m_kg).sqrt() / TAU;
+            let l_m = (g.l_m * level_power(own_hz / base_hz.max(1.0)))
                 .clamp(ParamId::L.spec().min, ParamId::L.spec().max);
-            self.level_cache = LevelCache { inputs, l_m };
+            self.level_cache = LevelCache { inputs, l_m, ratio: l_m / g.l_m };
         }
-        glottis.l_m = self.level_cache.l_m;
-        // The engine checked the controls where they entered; the length stays in range.
-        self.source.set_checked_params(glottis);
+        // A fold standing still since it was last handed over needs only its pressure,
+        // which `VoiceSource::begin` sets.
+        let epoch = controls.glottis_epoch;
+        if level_moved || epoch == VoiceControls::MOVING || epoch != self.applied_epoch {
+            let mut glottis = *g;
+            glottis.ps_pa = ps_pa;
+            glottis.l_m = self.level_cache.l_m;
+            // The engine checked the controls where they entered; the length stays in
+            // range.
+            self.source.set_checked_params(glottis);
+            self.applied_epoch = epoch;
+        }
         // Coupled, the force feels the pressure above the glottis of the tube's latest step
         // (0 from an uncoupled tube and the other tracts).
         let tract = self.tracts.peek(self.tract);
         self.source.set_coupled(tract.tube().is_some_and(crate::tract::Tube::coupled));
         self.source.set_supraglottal_pressure(tract.supraglottal_pressure_pa());
+        // The decimated flow only if a tract sounding takes the flow at the host rate.
+        let os = self.source.oversampling();
+        let fading = self.tract_fade > 0.0;
+        let own = (
+            self.uses_own_rate(self.tract, os),
+            fading && self.uses_own_rate(self.previous_tract, os),
+        );
+        self.source.set_decimating(!own.0 || (fading && !own.1));
+        self.own_rate = own;
         let steps = self.source.begin(&SourceControl { f0_hz, ps_pa, swing_m });
         Begun::Source(SourceSample {
             steps,
             breathiness: controls.breathiness,
-            length_ratio: glottis.l_m / controls.glottis.l_m,
+            length_ratio: self.level_cache.ratio,
             ps_pa,
         })
     }
@@ -887,14 +907,9 @@ impl Voice {
         *lp_state += c_lp * (hp - *lp_state);
         let gain = 1.0 + sample.breathiness * ASPIRATION_GAIN * *lp_state / sample.length_ratio;
 
-        // The decimated flow only if a tract sounding takes the flow at the host rate.
         let steps = &sample.steps;
-        let os = steps.flows().len();
+        let own = self.own_rate;
         let fading = self.tract_fade > 0.0;
-        let own = (
-            self.uses_own_rate(self.tract, os),
-            fading && self.uses_own_rate(self.previous_tract, os),
-        );
         let host = !own.0 || (fading && !own.1);
         let flow =
             Flow { steps, gain, host_m3_per_s: if host { self.source.finish(steps) } else { 0.0 } };
@@ -956,20 +971,6 @@ impl Voice {
         self.tract_fade = (self.tract_fade - 1.0 / (TRACT_CROSSFADE_S * self.fs_hz)).max(0.0);
         incoming + (1.0 - incoming_share) * outgoing
     }
-
-    /// Jitter (relative pitch offset) and shimmer (pressure factor) for this sample.
-    fn perturb(&mut self, f0_hz: f64, patch: &Patch, dt: f64) -> (f64, f64) {
-        let p = &mut self.perturbation;
-        p.phase += f0_hz * dt;
-        if p.phase >= 1.0 {
-            p.phase = p.phase.fract();
-            p.jitter_target = self.noise.gaussian();
-            p.shimmer_target = self.noise.gaussian();
-        }
-        let jitter = patch.jitter * p.jitter.next(p.jitter_target);
-        let shimmer_db = patch.shimmer_db * p.shimmer.next(p.shimmer_target);
-        (jitter, fastmath::exp(shimmer_db / 20.0 * core::f64::consts::LN_10))
-    }
 }
 
 /// A sample in progress between [`Voice::begin_tick`] and [`Voice::end_tick`].
@@ -1030,11 +1031,12 @@ impl Flow<'_> {
     fn feed(&self, tract: &mut Tract, share: f64, own: bool) -> f64 {
         if own {
             let flows = self.steps.flows();
-            let k = tract.input_factor();
+            let k = tract.input_factor().min(MAX_OVERSAMPLING);
             let stride = flows.len() / k;
             let mut u = [0.0; MAX_OVERSAMPLING];
-            for (u, f) in u.iter_mut().zip(flows.iter().skip(stride - 1).step_by(stride)) {
-                *u = share * (f * self.gain);
+            // Every `stride`-th step, ending with the sample's last.
+            for (i, u) in u[..k].iter_mut().enumerate() {
+                *u = flows.get((i + 1) * stride - 1).map_or(0.0, |f| share * (f * self.gain));
             }
             tract.tick_at_input_rate(&u[..k])
         } else {

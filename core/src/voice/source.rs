@@ -265,12 +265,14 @@ impl Fold {
     fn advance_across_switches(&mut self, h_s: f64) -> GlottalSample {
         // Only a switch the step can reach needs the copy to retry from.
         let mut near = 0u8;
-        for (i, (s, rate)) in self.glottis.switches().into_iter().enumerate() {
+        // The acceleration here is the step's first stage too.
+        let a = self.glottis.acceleration_now();
+        for (i, (s, rate)) in self.glottis.switches_at(a).into_iter().enumerate() {
             if s.abs() <= 2.0 * rate.abs() * h_s {
                 near |= 1 << i;
             }
         }
-        if near == 0 { self.glottis.advance(h_s) } else { self.split_from(h_s, near, 0) }
+        if near == 0 { self.glottis.advance_from(h_s, a) } else { self.split_from(h_s, near, 0) }
     }
 
     /// Advances by `h_s`, split at the crossings of the switches in `near` from the
@@ -281,7 +283,7 @@ impl Fold {
         };
         let value = |g: &Glottis| g.switches()[k].0;
         let before = value(&self.glottis);
-        let start = self.glottis.clone();
+        let start = self.glottis.state();
         let cur = self.split_from(h_s, near, k + 1);
         let after = value(&self.glottis);
         if (before > 0.0) == (after > 0.0) {
@@ -291,12 +293,12 @@ impl Fold {
         // where the first part of the split step lands: the acceleration jumps at the
         // entry edge, and the swing of Ẋ1 is that jump times the error of the instant.
         let mut d = before / (before - after);
-        self.glottis = start.clone();
+        self.glottis.restore_state(start);
         for _ in 0..NEWTON_STEPS {
             self.split_from(h_s * d, near, k + 1);
             let (s, rate) = self.glottis.switches()[k];
             let step = -s / (rate * h_s);
-            self.glottis = start.clone();
+            self.glottis.restore_state(start);
             if !step.is_finite() {
                 break;
             }
@@ -490,8 +492,9 @@ pub struct VoiceSource {
     fade: f64,
     fade_step: f64,
     tracker: CycleTracker,
-    /// √(K/M)/2π, Hz.
+    /// √(K/M)/2π, Hz, and its period, s.
     f_linear_hz: f64,
+    linear_period_s: f64,
     /// Measured own period × √(K/M)/2π: the tuning correction.
     warp: f64,
     regulation_per_s: f64,
@@ -508,11 +511,15 @@ pub struct VoiceSource {
     /// Whether `regulation_per_s` comes from a measured cycle.
     regulated: bool,
     fs_hz: f64,
+    /// The step of each oversampling factor at the own pitch, 1/(fs·os), s.
+    step_s: [f64; MAX_OVERSAMPLING + 1],
     /// Decimators by 2, 4 and 8, all built at construction so that the quality can change
     /// without allocating.
     decimators: [Decimator; 3],
     /// The flow of the latest step, m³/s: where the decimator of a new quality starts.
     last_flow_m3_per_s: f64,
+    /// Whether the steps feed the decimator (see [`set_decimating`](Self::set_decimating)).
+    decimating: bool,
 }
 
 /// Index into [`VoiceSource::decimators`] for an oversampling factor above 1.
@@ -539,6 +546,7 @@ impl VoiceSource {
             fade_step: 1.0 / (MODEL_CROSSFADE_S * fs_hz),
             tracker: CycleTracker::new(),
             f_linear_hz: linear_frequency_hz(p),
+            linear_period_s: 1.0 / linear_frequency_hz(p),
             warp: 1.0,
             regulation_per_s: 0.0,
             sustain_per_s: 0.0,
@@ -547,8 +555,10 @@ impl VoiceSource {
             coupled: false,
             regulated: false,
             fs_hz,
+            step_s: core::array::from_fn(|os| 1.0 / (fs_hz * os.max(1) as f64)),
             decimators: [Decimator::new(2), Decimator::new(4), Decimator::new(8)],
             last_flow_m3_per_s: 0.0,
+            decimating: true,
         };
         source.calibrate(p.ps_pa.max(1.0));
         Ok(source)
@@ -678,6 +688,7 @@ impl VoiceSource {
         let old = &self.settings.params;
         if (params.k_n_per_m, params.m_kg) != (old.k_n_per_m, old.m_kg) {
             self.f_linear_hz = linear_frequency_hz(&params);
+            self.linear_period_s = 1.0 / self.f_linear_hz;
         }
         self.settings.params = params;
     }
@@ -721,6 +732,21 @@ impl VoiceSource {
                 if from < to { (&mut b[0], &a[low]) } else { (&mut a[low], &b[0]) };
             new.resume_from(old_decimator, os as f64 / old as f64);
         }
+    }
+
+    /// Whether [`finish`](Self::finish) is to give the decimated flow (the default): a
+    /// voice whose tracts all take the flow at the source's own rate switches the
+    /// decimator off and saves feeding it. Switched on again, it starts as if the flow had
+    /// stood at its latest value (see [`set_quality`](Self::set_quality)).
+    #[inline]
+    pub fn set_decimating(&mut self, on: bool) {
+        if on && !self.decimating {
+            let os = self.oversampling();
+            if os > 1 {
+                self.decimators[decimator_index(os)].fill(self.last_flow_m3_per_s);
+            }
+        }
+        self.decimating = on;
     }
 
     /// Chooses the drive.
@@ -783,8 +809,8 @@ impl VoiceSource {
     #[inline]
     pub fn begin(&mut self, control: &SourceControl) -> Steps {
         let os = self.oversampling();
-        let rate = (control.f0_hz / self.f_linear_hz * self.warp).clamp(0.0, 64.0);
-        let h_s = rate / (self.fs_hz * os as f64);
+        let rate = (control.f0_hz * self.linear_period_s * self.warp).clamp(0.0, 64.0);
+        let h_s = rate * self.step_s[os];
         let ps = control.ps_pa.clamp(0.0, ParamId::Ps.spec().max);
         let _ = self.fold.glottis.set_param(ParamId::Ps, ps);
         if self.fade > 0.0 {
@@ -847,13 +873,13 @@ impl VoiceSource {
         }
         if let Some(cycle) = self.tracker.track(x1, h_s) {
             self.on_cycle(cycle, steps.target_m);
-        } else if self.tracker.since_crossing_s > STALL_PERIODS / self.f_linear_hz {
+        } else if self.tracker.since_crossing_s > STALL_PERIODS * self.linear_period_s {
             let swing_m = self.tracker.restart(x1);
-            self.regulate(swing_m, STALL_PERIODS / self.f_linear_hz, steps.target_m);
+            self.regulate(swing_m, STALL_PERIODS * self.linear_period_s, steps.target_m);
         }
         steps.flows[os - 1 - steps.left] = sub;
         self.last_flow_m3_per_s = sub;
-        if os > 1 {
+        if os > 1 && self.decimating {
             self.decimators[decimator_index(os)].push(sub);
         }
     }
@@ -878,7 +904,7 @@ impl VoiceSource {
         let p = &self.settings.params;
         let s = &self.fold.last;
         let (_, v) = self.fold.glottis.state();
-        let kinetic = if s.a1_m2 > s.a2_m2 { (1.0 - s.a2_m2 / s.a1_m2) / p.kt } else { 0.0 };
+        let kinetic = if s.a1_m2 > s.a2_m2 { (s.a1_m2 - s.a2_m2) / (s.a1_m2 * p.kt) } else { 0.0 };
         let force_n = p.sm_m2 * self.fold.glottis.supraglottal_pressure_pa() * (1.0 - kinetic);
         self.coupling_work_j += force_n * v * h_s;
         self.motion_kg_m2_per_s += p.m_kg * v * v * h_s;

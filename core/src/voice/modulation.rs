@@ -1,0 +1,232 @@
+//! A voice's slow modulations at control rate: the pitch bend, the vibrato and the
+//! per-cycle jitter of the pitch, and the per-cycle shimmer of the pressure.
+//!
+//! None of them moves fast enough to need a value of its own on every sample: the vibrato
+//! is 5–7 Hz (Sundberg 1987), the bend and the wheel glide over 10 ms, and the jitter and
+//! shimmer draws are smoothed over 10 ms. So the voice evaluates them once per
+//! [`PERIOD`] of its own samples, at the period's end, and each sample reads the straight
+//! line from the previous period's end to this one's: two multiply-adds in place of a
+//! sine, two exponentials and the draws' smoothing on every sample. The periods count
+//! the voice's own samples, so the output does not depend on how a host splits its
+//! blocks.
+//!
+//! The straight line stands for the curve to within its curvature over one period: at
+//! 48 kHz the ±30-cent vibrato at 5.5 Hz departs from its sine by at most
+//! 30·(2π·5.5·32/48000)²/8 ≈ 0.002 cents. A period reads the controls of its first
+//! sample for its end, so a control reaches the pitch up to one period (0.67 ms at 48 kHz)
+//! later than it did per sample; the controls themselves glide over 10 ms.
+
+use crate::dsp::{Noise, OnePole, fastmath};
+
+/// Samples per period of the slow modulations: 0.67 ms at 48 kHz, as the engine's
+/// control period.
+pub const PERIOD: usize = 32;
+
+/// Time constant of the smoothing of each jitter and shimmer draw, s.
+const PERTURBATION_SMOOTHING_S: f64 = 0.01;
+
+/// What the modulations read, once per period, from the sample that starts it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ModulationInputs {
+    /// The note's pitch before the modulations, Hz: the jitter's draws come once per
+    /// cycle of it.
+    pub base_hz: f64,
+    /// Pitch bend, semitones.
+    pub bend_semitones: f64,
+    /// Vibrato rate, Hz.
+    pub vibrato_rate_hz: f64,
+    /// Vibrato depth, cents, and the wheel's extra depth, cents.
+    pub vibrato_depth_cents: f64,
+    pub mod_depth_cents: f64,
+    /// Time from the note's start until the vibrato has faded in, s.
+    pub vibrato_delay_s: f64,
+    /// Jitter, a fraction of the pitch, and shimmer, dB.
+    pub jitter: f64,
+    pub shimmer_db: f64,
+}
+
+/// The slow modulations of one voice; see the module docs.
+#[derive(Clone, Copy, Debug)]
+pub struct Modulation {
+    /// Length of one period, s.
+    period_s: f64,
+    /// Samples left in the present period; 0: a period starts with the next sample.
+    left: usize,
+    /// The next period starts from the modulations as they stand (a note starting from
+    /// rest), not from the end of the last one.
+    fresh: bool,
+    /// The factor on the pitch and on the pressure at the start and end of the period.
+    pitch: (f64, f64),
+    pressure: (f64, f64),
+    since_note_on_s: f64,
+    /// Vibrato phase, turns.
+    vibrato_phase: f64,
+    /// Phase within the note's cycle, turns: a new jitter and shimmer draw at each wrap.
+    cycle_phase: f64,
+    /// Unit jitter and shimmer draws, smoothed, and the draws they glide to.
+    jitter: OnePole,
+    shimmer: OnePole,
+    jitter_target: f64,
+    shimmer_target: f64,
+}
+
+impl Modulation {
+    /// At rest, for a voice at `fs_hz`.
+    pub fn new(fs_hz: f64) -> Self {
+        let period_rate_hz = fs_hz / PERIOD as f64;
+        Self {
+            period_s: PERIOD as f64 / fs_hz,
+            left: 0,
+            fresh: true,
+            pitch: (1.0, 1.0),
+            pressure: (1.0, 1.0),
+            since_note_on_s: 0.0,
+            vibrato_phase: 0.0,
+            cycle_phase: 0.0,
+            jitter: OnePole::new(0.0, PERTURBATION_SMOOTHING_S, period_rate_hz),
+            shimmer: OnePole::new(0.0, PERTURBATION_SMOOTHING_S, period_rate_hz),
+            jitter_target: 0.0,
+            shimmer_target: 0.0,
+        }
+    }
+
+    /// A note starts from rest: the vibrato starts at its zero crossing and fades in
+    /// anew, and the first period starts from the modulations as they stand.
+    pub fn start_note(&mut self) {
+        self.since_note_on_s = 0.0;
+        self.vibrato_phase = 0.0;
+        self.left = 0;
+        self.fresh = true;
+    }
+
+    /// A note retriggered on a sounding voice: the vibrato fades in anew from the next
+    /// period on.
+    pub fn restart_vibrato_delay(&mut self) {
+        self.since_note_on_s = 0.0;
+    }
+
+    /// The factors on the pitch and on the pressure for this sample. `inputs` is read at
+    /// the first sample of each period.
+    #[inline]
+    pub fn next(
+        &mut self,
+        inputs: impl FnOnce() -> ModulationInputs,
+        noise: &mut Noise,
+    ) -> (f64, f64) {
+        if self.left == 0 {
+            self.begin_period(&inputs(), noise);
+        }
+        self.left -= 1;
+        let w = (PERIOD - self.left) as f64 * (1.0 / PERIOD as f64);
+        let lerp = |(a, b): (f64, f64)| a + (b - a) * w;
+        (lerp(self.pitch), lerp(self.pressure))
+    }
+
+    /// Moves the modulators one period on and sets the period's ramps.
+    fn begin_period(&mut self, inputs: &ModulationInputs, noise: &mut Noise) {
+        let start = if self.fresh {
+            self.fresh = false;
+            self.factors(inputs)
+        } else {
+            (self.pitch.1, self.pressure.1)
+        };
+        let span_s = self.period_s;
+        self.since_note_on_s += span_s;
+        self.vibrato_phase = (self.vibrato_phase + inputs.vibrato_rate_hz * span_s).fract();
+        self.cycle_phase += inputs.base_hz * span_s;
+        if self.cycle_phase >= 1.0 {
+            // A cycle shorter than a period (a note above 1.5 kHz at 48 kHz) draws once
+            // per period.
+            self.cycle_phase = self.cycle_phase.fract();
+            self.jitter_target = noise.gaussian();
+            self.shimmer_target = noise.gaussian();
+        }
+        self.jitter.next(self.jitter_target);
+        self.shimmer.next(self.shimmer_target);
+        let end = self.factors(inputs);
+        self.pitch = (start.0, end.0);
+        self.pressure = (start.1, end.1);
+        self.left = PERIOD;
+    }
+
+    /// The factors on the pitch and the pressure with the modulators as they stand.
+    fn factors(&self, i: &ModulationInputs) -> (f64, f64) {
+        let vibrato_in = if i.vibrato_delay_s > 0.0 {
+            (self.since_note_on_s / i.vibrato_delay_s).min(1.0)
+        } else {
+            1.0
+        };
+        let vibrato_cents = (i.vibrato_depth_cents * vibrato_in + i.mod_depth_cents)
+            * fastmath::sin_turns(self.vibrato_phase);
+        let jitter = i.jitter * self.jitter.value();
+        let shimmer_db = i.shimmer_db * self.shimmer.value();
+        (
+            fastmath::exp2((i.bend_semitones * 100.0 + vibrato_cents) / 1200.0) * (1.0 + jitter),
+            fastmath::exp(shimmer_db / 20.0 * core::f64::consts::LN_10),
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn inputs() -> ModulationInputs {
+        ModulationInputs {
+            base_hz: 220.0,
+            bend_semitones: 0.0,
+            vibrato_rate_hz: 5.5,
+            vibrato_depth_cents: 30.0,
+            mod_depth_cents: 0.0,
+            vibrato_delay_s: 0.0,
+            jitter: 0.0,
+            shimmer_db: 0.0,
+        }
+    }
+
+    #[test]
+    fn the_ramped_vibrato_follows_the_sine_sample_by_sample() {
+        let fs = 48_000.0;
+        let mut m = Modulation::new(fs);
+        let mut noise = Noise::new(1);
+        m.start_note();
+        let mut worst: f64 = 0.0;
+        for n in 1..=48_000 {
+            let (pitch, pressure) = m.next(inputs, &mut noise);
+            assert_eq!(pressure, 1.0);
+            // The first period ramps from the note's start to its end, so sample n is
+            // n samples into the vibrato.
+            let want = 30.0 * (core::f64::consts::TAU * 5.5 * n as f64 / fs).sin();
+            worst = worst.max((1200.0 * pitch.log2() - want).abs());
+        }
+        // The chord's sag below the sine over one period: 30·(2π·5.5·32/48000)²/8 cents.
+        let sag = 30.0 * (core::f64::consts::TAU * 5.5 * PERIOD as f64 / fs).powi(2) / 8.0;
+        assert!(worst < 1.05 * sag, "{worst} cents against {sag}");
+    }
+
+    #[test]
+    fn jitter_and_shimmer_are_their_sizes_and_a_bend_is_exact() {
+        let mut m = Modulation::new(48_000.0);
+        let mut noise = Noise::new(7);
+        m.start_note();
+        let i = ModulationInputs {
+            bend_semitones: 2.0,
+            vibrato_depth_cents: 0.0,
+            jitter: 0.01,
+            shimmer_db: 1.0,
+            ..inputs()
+        };
+        let (mut cents, mut db) = (Vec::new(), Vec::new());
+        for _ in 0..96_000 {
+            let (pitch, pressure) = m.next(|| i, &mut noise);
+            cents.push(1200.0 * pitch.log2() - 200.0);
+            db.push(20.0 * pressure.log10());
+        }
+        let rms = |v: &[f64]| (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt();
+        // Each draw is unit Gaussian, smoothed over 10 ms against draws every 4.5 ms: the
+        // smoothed value keeps about a third of the draws' spread.
+        let jitter_cents = 1200.0 * (1.01f64).log2();
+        assert!((0.15..0.6).contains(&(rms(&cents) / jitter_cents)), "{}", rms(&cents));
+        assert!((0.15..0.6).contains(&rms(&db)), "{}", rms(&db));
+    }
+}
