@@ -264,6 +264,18 @@ impl Glottis {
         Ok(())
     }
 
+    /// Sets Ps to `ps_pa`, which the caller has kept within Ps's range (the voice's
+    /// per-sample pressure, clamped): [`set_param`](Self::set_param) for Ps without the
+    /// range check.
+    #[inline]
+    pub(crate) fn set_checked_pressure(&mut self, ps_pa: f64) {
+        if self.params.ps_pa != ps_pa {
+            self.params.ps_pa = ps_pa;
+            self.aero.set_pressure(&self.params);
+            self.lines.set_pressure(ps_pa, self.supra_pa);
+        }
+    }
+
     /// Replaces every parameter with values checked where they entered (the engine's
     /// controls, each a glide between two checked values): [`set_params`](Self::set_params)
     /// without the range checks, which the per-sample path has no need to repeat.
@@ -271,11 +283,7 @@ impl Glottis {
     pub fn set_checked_params(&mut self, params: GlottisParams) {
         let same_but_ps = GlottisParams { ps_pa: self.params.ps_pa, ..params };
         if same_but_ps == self.params {
-            if params.ps_pa != self.params.ps_pa {
-                self.params.ps_pa = params.ps_pa;
-                self.aero.set_pressure(&self.params);
-                self.lines.set_pressure(params.ps_pa, self.supra_pa);
-            }
+            self.set_checked_pressure(params.ps_pa);
             return;
         }
         self.params = params;

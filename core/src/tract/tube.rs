@@ -6,7 +6,7 @@ use super::coupling::GlottalEnd;
 use super::radiation::{Differentiator, LipModel, LipReflection, Radiation};
 use super::ramp::{CoefficientRamp, EndCoefficients, GLIDE_PERIOD};
 use super::{SMOOTHING_TIME_S, TractError, check_rate, smoothing_coefficient};
-use crate::dsp::{Decimator, Simd};
+use crate::dsp::{Decimator, Simd, fastmath};
 use crate::vowel::{AreaFunction, mean_section_area};
 
 /// Speed of sound in the warm, humid air of the tract, m/s: 35 000 cm/s, the value
@@ -207,6 +207,13 @@ pub struct Tube {
     /// logarithm per section each time the length moves.
     log_shape_a: Vec<f64>,
     log_shape_b: Vec<f64>,
+    /// The running sums of `log_shape_a` and `log_shape_b` (from 0, one more than the
+    /// shape), so that a moving tube takes each section's mean logarithm from the
+    /// integrals at its two ends.
+    log_sums_a: Vec<f64>,
+    log_sums_b: Vec<f64>,
+    /// The two shapes are the same.
+    same_shapes: bool,
     morph: f64,
     lips: LipReflection,
     glottis_in_prev: f64,
@@ -267,6 +274,9 @@ impl Tube {
             shape_b: shape_buf(),
             log_shape_a: shape_buf(),
             log_shape_b: shape_buf(),
+            log_sums_a: Vec::with_capacity(MAX_SHAPE_SECTIONS + 1),
+            log_sums_b: Vec::with_capacity(MAX_SHAPE_SECTIONS + 1),
+            same_shapes: true,
             morph: 0.0,
             lips: LipReflection::new(params.lips),
             glottis_in_prev: 0.0,
@@ -379,7 +389,7 @@ impl Tube {
         }
         self.params.tract_length_cm = cm;
         self.frac = frac;
-        self.relay();
+        self.relay(true);
         Ok(true)
     }
 
@@ -457,15 +467,23 @@ impl Tube {
     /// Keeps the two shapes of the morph (checked ones, within the buffers' capacity)
     /// and their logarithms.
     fn store_shapes(&mut self, a: &[f64], b: &[f64]) {
-        for (shape, logs, areas) in [
-            (&mut self.shape_a, &mut self.log_shape_a, a),
-            (&mut self.shape_b, &mut self.log_shape_b, b),
+        for (shape, logs, sums, areas) in [
+            (&mut self.shape_a, &mut self.log_shape_a, &mut self.log_sums_a, a),
+            (&mut self.shape_b, &mut self.log_shape_b, &mut self.log_sums_b, b),
         ] {
             shape.clear();
             shape.extend_from_slice(areas);
             logs.clear();
             logs.extend(areas.iter().map(|x| x.ln()));
+            sums.clear();
+            sums.push(0.0);
+            let mut sum = 0.0;
+            for l in logs.iter() {
+                sum += l;
+                sums.push(sum);
+            }
         }
+        self.same_shapes = a == b;
     }
 
     /// Moves the mix between the two shapes of the last [`set_morph`](Self::set_morph),
@@ -670,18 +688,26 @@ impl Tube {
         // The junctions beyond the last section scatter nothing (see `step`).
         self.k[n..].fill(0.0);
         self.t[n..].fill(0.0);
-        self.relay();
+        self.relay(false);
     }
 
-    /// The shape laid anew over the present sections, to glide to.
-    fn relay(&mut self) {
+    /// The shape laid anew over the present sections, to glide to: by
+    /// [`lay_sections`](Self::lay_sections), or by
+    /// [`lay_moved_sections`](Self::lay_moved_sections) for a sounding tube that follows
+    /// a moving length (`moving`).
+    fn relay(&mut self, moving: bool) {
         self.loss_gain = self.loss_gain_now();
-        self.lay_sections();
+        if moving {
+            self.lay_moved_sections();
+        } else {
+            self.lay_sections();
+        }
         self.mix_target();
         self.gliding = true;
     }
 
-    /// The areas of both shapes over each section of the layout.
+    /// The areas of both shapes over each section of the layout: the geometric mean of
+    /// each shape over the section (the mean of its logarithms).
     fn lay_sections(&mut self) {
         let exact = self.n as f64 + self.frac;
         let same = self.shape_a == self.shape_b;
@@ -695,6 +721,37 @@ impl Tube {
             } else {
                 mean_section_area(&self.log_shape_b, from, to).exp()
             };
+        }
+    }
+
+    /// [`lay_sections`](Self::lay_sections) for a tube whose length moves on every
+    /// control period: each section's mean logarithm from the running sums at its two
+    /// ends (each end shared by two sections), and [`fastmath::exp`]. The same means as
+    /// `lay_sections`' to rounding (`moved_sections_are_the_laid_ones` below), at about
+    /// a third of the cost, which was most of what a moving length added to a voice. A
+    /// tube laid afresh, as the tuner lays it, keeps `lay_sections`, so that the tuned
+    /// table's digits depend on nothing else.
+    fn lay_moved_sections(&mut self) {
+        let (n, frac) = (self.n, self.frac);
+        let per_section = 1.0 / (n as f64 + frac);
+        let shapes = [
+            (&self.log_shape_a, &self.log_sums_a, &mut self.sections_a),
+            (&self.log_shape_b, &self.log_sums_b, &mut self.sections_b),
+        ];
+        for (logs, sums, sections) in shapes.into_iter().take(if self.same_shapes { 1 } else { 2 })
+        {
+            let points = logs.len() as f64;
+            let (mut from, mut below) = (0.0, 0.0);
+            for (i, section) in sections[..n].iter_mut().enumerate() {
+                // Section 0 is `1 + frac` sections long (see `step`).
+                let to = (i as f64 + 1.0 + frac) * per_section;
+                let up_to = log_integral(logs, sums, to);
+                *section = fastmath::exp((up_to - below) / ((to - from) * points));
+                (from, below) = (to, up_to);
+            }
+        }
+        if self.same_shapes {
+            self.sections_b[..n].copy_from_slice(&self.sections_a[..n]);
         }
     }
 
@@ -925,6 +982,17 @@ fn junction(a: f64, b: f64, g: f64) -> (f64, f64) {
     (g * ((a - b) / s), g * (2.0 * (a * b).sqrt() / s))
 }
 
+/// The integral of a log-shape from its start to `x` (0–1 of its length), in units of
+/// its points: the running sum `sums` of its logarithms `logs` up to the point `x` falls
+/// in, and that point's share.
+#[inline]
+fn log_integral(logs: &[f64], sums: &[f64], x: f64) -> f64 {
+    let p = x.clamp(0.0, 1.0) * logs.len() as f64;
+    // p lies in 0…len; at len the last point's whole share.
+    let i = (p as usize).min(logs.len().saturating_sub(1));
+    sums.get(i).copied().unwrap_or(0.0) + (p - i as f64) * logs.get(i).copied().unwrap_or(0.0)
+}
+
 fn check_shape(shape: &AreaFunction) -> Result<(), TractError> {
     let n = shape.areas_m2.len();
     if n == 0 || n > MAX_SHAPE_SECTIONS {
@@ -934,4 +1002,36 @@ fn check_shape(shape: &AreaFunction) -> Result<(), TractError> {
         return Err(TractError::Shape(format!("area {a} m² is not within (0, 0.01) m²")));
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::vowel::{Vowel, VowelData};
+
+    /// A tube moved to a length lays the same sections, to rounding, as one laid there
+    /// afresh: the running sums and the crate's exponential stand for the per-section
+    /// integrals and the library's exponential, nothing more.
+    #[test]
+    fn moved_sections_are_the_laid_ones() {
+        let data = VowelData::builtin().unwrap();
+        let (a, b) = (data.area_function(Vowel::Aa), data.area_function(Vowel::Iy));
+        let mut tube = Tube::new(48_000.0, TubeParams::default(), a).unwrap();
+        tube.set_morph(a, b, 0.3).unwrap();
+        let mut worst: f64 = 0.0;
+        for step in 0..=40 {
+            // 17 → 15 cm and back, by at most one section per move.
+            let cm = 17.0 - 2.0 * (core::f64::consts::PI * f64::from(step) / 40.0).sin();
+            assert!(tube.move_tract_length_cm(cm).unwrap(), "{cm} cm");
+            let moved = (tube.sections_a.clone(), tube.sections_b.clone());
+            tube.lay_sections();
+            let n = tube.n;
+            let pairs = moved.0[..n].iter().zip(&tube.sections_a[..n]);
+            for (x, y) in pairs.chain(moved.1[..n].iter().zip(&tube.sections_b[..n])) {
+                worst = worst.max((x / y - 1.0).abs());
+            }
+        }
+        assert!(worst < 1e-12, "relative difference {worst:e}");
+        assert!(!tube.same_shapes);
+    }
 }

@@ -506,7 +506,7 @@ impl Voice {
     #[inline]
     fn uses_own_rate(&self, slot: Slot, os: usize) -> bool {
         let k = self.tracts.peek(slot).input_factor();
-        self.tracts.own_rate[pad_index(slot)] && os >= k && os % k == 0
+        self.tracts.own_rate[pad_index(slot)] && (os == k || (os > k && os % k == 0))
     }
 
     /// Decides how the tract in `slot` takes its flow at the quality in use, and sets its

@@ -811,10 +811,11 @@ impl VoiceSource {
         let os = self.oversampling();
         let rate = (control.f0_hz * self.linear_period_s * self.warp).clamp(0.0, 64.0);
         let h_s = rate * self.step_s[os];
-        let ps = control.ps_pa.clamp(0.0, ParamId::Ps.spec().max);
-        let _ = self.fold.glottis.set_param(ParamId::Ps, ps);
+        // Within Ps's range; a NaN (never made by checked controls) would be 0.
+        let ps = control.ps_pa.max(0.0).min(ParamId::Ps.spec().max);
+        self.fold.glottis.set_checked_pressure(ps);
         if self.fade > 0.0 {
-            let _ = self.fading.glottis.set_param(ParamId::Ps, ps);
+            self.fading.glottis.set_checked_pressure(ps);
         }
         Steps {
             h_s,
