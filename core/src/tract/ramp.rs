@@ -14,6 +14,26 @@
 /// shape's glide time constant.
 pub(super) const GLIDE_PERIOD: usize = 32;
 
+/// Junctions per group of SIMD lanes, as the scattering takes them (see `Tube::step`).
+const GROUP: usize = crate::dsp::simd::SCATTER_GROUP;
+
+/// The end of the junctions `1..n` rounded up to whole groups: the ramp steps them in
+/// whole groups, so that no junction is left to a scalar remainder; those from `n` on
+/// have k = t = 0 and steps of 0.
+const fn whole_groups_end(n: usize) -> usize {
+    1 + (n.saturating_sub(1)).div_ceil(GROUP) * GROUP
+}
+
+/// `x[i] += d[i]` for every `i`, in whole groups.
+#[inline]
+fn add_in_groups(x: &mut [f32], d: &[f32]) {
+    for (x, d) in x.chunks_exact_mut(GROUP).zip(d.chunks_exact(GROUP)) {
+        for (x, d) in x.iter_mut().zip(d) {
+            *x += d;
+        }
+    }
+}
+
 /// What a tube's shape sets besides its junctions: the glottal end's impedance and
 /// injection gain, the last section's 1/√Z0 and the lips' reflection filter.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -119,6 +139,9 @@ impl CoefficientRamp {
         for (step, (&end, &now)) in self.t_step[1..n].iter_mut().zip(junctions) {
             *step = (end - now) / steps;
         }
+        let end = whole_groups_end(n);
+        self.k_step[n..end].fill(0.0);
+        self.t_step[n..end].fill(0.0);
         self.ends_end = ends_end;
         self.ends_step = ends_end.zip(self.ends, |end, now| (end - now) / GLIDE_PERIOD as f64);
         self.left = GLIDE_PERIOD;
@@ -134,12 +157,9 @@ impl CoefficientRamp {
             self.jump(k, t, n, ends);
             return ends;
         }
-        for (x, &d) in k[1..n].iter_mut().zip(&self.k_step[1..n]) {
-            *x += d;
-        }
-        for (x, &d) in t[1..n].iter_mut().zip(&self.t_step[1..n]) {
-            *x += d;
-        }
+        let end = whole_groups_end(n);
+        add_in_groups(&mut k[1..end], &self.k_step[1..end]);
+        add_in_groups(&mut t[1..end], &self.t_step[1..end]);
         self.ends = self.ends.zip(self.ends_step, |now, step| now + step);
         self.ends
     }
@@ -152,8 +172,10 @@ mod tests {
     #[test]
     fn a_ramp_moves_in_equal_steps_and_lands_on_its_targets() {
         let n = 5;
-        let mut ramp = CoefficientRamp::new(8);
-        let (mut k, mut t) = (vec![0.0f32; 8], vec![0.0f32; 8]);
+        // A tube's buffers hold a group of lanes beyond its junctions.
+        let len = 8 + GROUP;
+        let mut ramp = CoefficientRamp::new(len);
+        let (mut k, mut t) = (vec![0.0f32; len], vec![0.0f32; len]);
         let want_k: Vec<f32> = (1..n).map(|j| 0.1 * j as f32).collect();
         let want_t: Vec<f32> = (1..n).map(|j| 1.0 - 0.05 * j as f32).collect();
         let (k_end, t_end) = ramp.targets_mut();

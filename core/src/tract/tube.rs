@@ -81,6 +81,15 @@ pub const MAX_MOVE_SECTIONS: usize = 1;
 /// 44.1 kHz (a fraction of 0.04) is below it.
 const FIRST_SECTION_FADE: f64 = 0.25;
 
+/// A sounding tube whose length moves on every control period lays its shape over the
+/// sections anew on every this many moves (and on every move that adds or drops a
+/// section, and one glide period after the moves stop): its delays follow each move at
+/// once, and the shape's layout lags by at most three control periods (2 ms at 48 kHz),
+/// against the shape's own glide of [`super::SMOOTHING_TIME_S`]. Laying the shape was
+/// most of what a moving length cost (a division and an exponential per section and
+/// shape, 60% of the extra time of `blocks -- automation`).
+const RELAY_MOVES: usize = 4;
+
 /// Junctions scattered per group of SIMD lanes: eight f32 lanes of AVX2, two groups of
 /// four of SSE2 (the scattering's own group, so that no junction is left to its scalar
 /// remainder).
@@ -191,6 +200,11 @@ pub struct Tube {
     /// Whether the coefficients' ramp runs: the ramp's own state, kept here so that a
     /// still tube's samples do not reach into the boxed ramp.
     ramping: bool,
+    /// A moving length's layout not yet laid (see [`RELAY_MOVES`]), the moves since the
+    /// last one laid, and whether one came since the last glide period.
+    relay_pending: bool,
+    moves_since_relay: usize,
+    moved: bool,
     /// The glide's one-pole coefficient per glide period of [`GLIDE_PERIOD`] host
     /// samples: `1 − (1 − β)^P` for the per-sample β of [`SMOOTHING_TIME_S`].
     beta_period: f64,
@@ -264,6 +278,9 @@ impl Tube {
             lip_target: 0.0,
             gliding: false,
             ramping: false,
+            relay_pending: false,
+            moves_since_relay: 0,
+            moved: false,
             beta_period: 1.0
                 - (1.0 - smoothing_coefficient(SMOOTHING_TIME_S, fs_hz)).powi(GLIDE_PERIOD as i32),
             ramp: Box::new(CoefficientRamp::new(capacity + JUNCTION_GROUP)),
@@ -387,9 +404,20 @@ impl Tube {
         } else if n < self.n {
             self.drop_section();
         }
+        let resized = n != self.n;
         self.params.tract_length_cm = cm;
         self.frac = frac;
-        self.relay(true);
+        self.moved = true;
+        self.moves_since_relay += 1;
+        if resized || self.moves_since_relay >= RELAY_MOVES {
+            self.relay(true);
+        } else {
+            // The delays follow at once; the coefficients (the first section's fade
+            // with them) at the next glide period; the shape's layout within
+            // `RELAY_MOVES` moves, or one glide period after the moves stop.
+            self.relay_pending = true;
+            self.gliding = true;
+        }
         Ok(true)
     }
 
@@ -702,6 +730,7 @@ impl Tube {
         } else {
             self.lay_sections();
         }
+        (self.relay_pending, self.moves_since_relay) = (false, 0);
         self.mix_target();
         self.gliding = true;
     }
@@ -781,6 +810,10 @@ impl Tube {
     /// coefficients' ramp to them.
     #[inline(never)]
     fn glide_period(&mut self) {
+        if self.relay_pending && !self.moved {
+            self.relay(true);
+        }
+        self.moved = false;
         let n = self.n;
         let b = self.beta_period;
         let mut moving = false;
@@ -1010,8 +1043,10 @@ mod tests {
     use crate::vowel::{Vowel, VowelData};
 
     /// A tube moved to a length lays the same sections, to rounding, as one laid there
-    /// afresh: the running sums and the crate's exponential stand for the per-section
-    /// integrals and the library's exponential, nothing more.
+    /// afresh, once its moves stop: the running sums and the crate's exponential stand
+    /// for the per-section integrals and the library's exponential, nothing more. While
+    /// the length moves on every control period, the layout lags by fewer than
+    /// [`RELAY_MOVES`] moves.
     #[test]
     fn moved_sections_are_the_laid_ones() {
         let data = VowelData::builtin().unwrap();
@@ -1023,6 +1058,12 @@ mod tests {
             // 17 → 15 cm and back, by at most one section per move.
             let cm = 17.0 - 2.0 * (core::f64::consts::PI * f64::from(step) / 40.0).sin();
             assert!(tube.move_tract_length_cm(cm).unwrap(), "{cm} cm");
+            assert!(tube.moves_since_relay < RELAY_MOVES);
+            // The moves stop: the layout follows within two glide periods.
+            for _ in 0..2 * GLIDE_PERIOD {
+                tube.tick(1e-4);
+            }
+            assert!(!tube.relay_pending);
             let moved = (tube.sections_a.clone(), tube.sections_b.clone());
             tube.lay_sections();
             let n = tube.n;
