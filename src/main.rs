@@ -11,6 +11,7 @@ mod figures;
 mod render;
 mod request;
 mod tune_vowels;
+mod wav;
 
 use std::process::ExitCode;
 

@@ -14,6 +14,7 @@ use fulcrum_core::{GlottalSample, Glottis};
 
 use crate::atomic::AtomicFile;
 use crate::request::RenderRequest;
+use crate::wav::FloatWav;
 use fulcrum::midi::TimedEvent;
 
 /// Header of the `--trace` CSV; columns in SI units (s, m, m, m², m², m³/s, m³/s²).
@@ -40,7 +41,7 @@ fn cannot_write(path: &Path, e: impl std::fmt::Display) -> String {
 /// complete.
 struct Outputs {
     trace: Option<(AtomicFile, BufWriter<File>, PathBuf)>,
-    wav: Option<(AtomicFile, hound::WavWriter<BufWriter<File>>, PathBuf)>,
+    wav: Option<(AtomicFile, FloatWav, PathBuf)>,
 }
 
 impl Outputs {
@@ -63,13 +64,7 @@ impl Outputs {
                     ));
                 }
                 let file = AtomicFile::new(path).map_err(|e| cannot_write(path, e))?;
-                let spec = hound::WavSpec {
-                    channels: 1,
-                    sample_rate: fs_hz as u32,
-                    bits_per_sample: 32,
-                    sample_format: hound::SampleFormat::Float,
-                };
-                let w = hound::WavWriter::create(file.tmp_path(), spec)
+                let w = FloatWav::create(file.tmp_path(), 1, fs_hz as u32)
                     .map_err(|e| cannot_write(path, e))?;
                 Ok((file, w, path.to_path_buf()))
             })
@@ -91,9 +86,7 @@ impl Outputs {
 
     fn audio(&mut self, samples: &[f32]) -> Result<(), String> {
         if let Some((_, w, path)) = &mut self.wav {
-            for &y in samples {
-                w.write_sample(y).map_err(|e| cannot_write(path, e))?;
-            }
+            w.write(samples).map_err(|e| cannot_write(path, e))?;
         }
         Ok(())
     }
@@ -107,7 +100,7 @@ impl Outputs {
             done.push((file, path));
         }
         if let Some((file, w, path)) = self.wav {
-            w.finalize().map_err(|e| cannot_write(&path, e))?;
+            w.finish().map_err(|e| cannot_write(&path, e))?;
             done.push((file, path));
         }
         done.into_iter()
