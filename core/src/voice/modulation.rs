@@ -35,13 +35,15 @@ pub struct ModulationInputs {
     pub bend_semitones: f64,
     /// Vibrato rate, Hz.
     pub vibrato_rate_hz: f64,
-    /// Vibrato depth, cents, and the wheel's extra depth, cents.
+    /// Vibrato depth, cents.
     pub vibrato_depth_cents: f64,
+    /// The modulation wheel's extra vibrato depth, cents.
     pub mod_depth_cents: f64,
     /// Time from the note's start until the vibrato has faded in, s.
     pub vibrato_delay_s: f64,
-    /// Jitter, a fraction of the pitch, and shimmer, dB.
+    /// Jitter, a fraction of the pitch.
     pub jitter: f64,
+    /// Shimmer, dB.
     pub shimmer_db: f64,
 }
 
