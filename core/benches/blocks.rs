@@ -47,7 +47,7 @@ fn main() {
         let rows = voice_sweep(scale);
         if let Some(path) = std::env::var_os("FULCRUM_BENCH_CSV") {
             // The peer's one voice in the same run, for the target drawn as its ratio.
-            let (_, peer_ns) = one_voice_against_peer(scale);
+            let peer_ns = one_voice_against_peer(scale).theirs_ns;
             let mut csv =
                 String::from("voices,ns_per_voice_sample,ns_per_sample,peer_ns_per_sample\n");
             for (n, per_voice) in &rows {
@@ -243,8 +243,7 @@ fn voice_sweep(scale: f64) -> Vec<(usize, f64)> {
                 t.elapsed().as_secs_f64() * 1e9 / (blocks * BLOCK * n) as f64
             })
             .collect();
-        runs.sort_by(f64::total_cmp);
-        let median = runs[runs.len() / 2];
+        let median = median(&mut runs);
         println!("{n:>3}, {median:8.1}, {:8.1}", median * n as f64);
         rows.push((n, median));
     }
@@ -253,39 +252,68 @@ fn voice_sweep(scale: f64) -> Vec<(usize, f64)> {
 
 fn peer(scale: f64) {
     let samples = peer_samples(scale);
-    let (ours, theirs) = one_voice_against_peer(scale);
+    let m = one_voice_against_peer(scale);
     println!(
-        "peer, one voice, {samples} samples at 48 kHz, best of 5: Fulcrum {ours:.1} ns/sample, \
-         pink-trombone {theirs:.1} ns/sample: Fulcrum is {:.2} x faster",
-        theirs / ours
+        "peer, one voice, {samples} samples at 48 kHz, {PEER_ROUNDS} alternating rounds: \
+         Fulcrum {:.1} ns/sample, pink-trombone {:.1} ns/sample (medians); Fulcrum's time over \
+         the peer's in the same round {:.3} (median; {:.3}-{:.3})",
+        m.ours_ns, m.theirs_ns, m.ratio, m.ratio_range.0, m.ratio_range.1
     );
 }
 
-/// Samples each side renders in [`one_voice_against_peer`].
+/// Samples each side renders per round of [`one_voice_against_peer`].
 fn peer_samples(scale: f64) -> usize {
     ((FS_HZ * scale) as usize).max(4096)
 }
 
-/// One Fulcrum voice and the peer rendering the same samples in 128-sample blocks, ns per
-/// sample, each the best of 5 runs.
-fn one_voice_against_peer(scale: f64) -> (f64, f64) {
+/// Rounds of [`one_voice_against_peer`]: Fulcrum, then the peer, then Fulcrum again.
+const PEER_ROUNDS: usize = 15;
+
+/// One Fulcrum voice against the peer.
+struct PeerRun {
+    /// Medians over the rounds, ns per sample.
+    ours_ns: f64,
+    theirs_ns: f64,
+    /// Median and range of Fulcrum's time over the peer's within each round.
+    ratio: f64,
+    ratio_range: (f64, f64),
+}
+
+/// One Fulcrum voice and the peer rendering the same samples in 128-sample blocks, in
+/// alternating rounds: the machine's speed drifts from one second to the next, and each
+/// round's ratio compares the two at the same speed.
+fn one_voice_against_peer(scale: f64) -> PeerRun {
     let samples = peer_samples(scale);
     let mut fulcrum = sounding_engine(1);
     let mut trombone = pink_trombone();
     let mut buf = vec![0.0f32; samples];
-    let mut best = |f: &mut dyn FnMut(&mut [f32])| {
-        let mut best = f64::INFINITY;
-        for _ in 0..5 {
-            let t = Instant::now();
-            for chunk in buf.chunks_mut(128) {
-                f(chunk);
-            }
-            best = best.min(t.elapsed().as_secs_f64() * 1e9 / samples as f64);
-            black_box(&buf);
+    let mut time = |f: &mut dyn FnMut(&mut [f32])| {
+        let t = Instant::now();
+        for chunk in buf.chunks_mut(128) {
+            f(chunk);
         }
-        best
+        black_box(&buf);
+        t.elapsed().as_secs_f64() * 1e9 / samples as f64
     };
-    let ours = best(&mut |b| fulcrum.process(b));
-    let theirs = best(&mut |b| trombone.synthesize(b));
-    (ours, theirs)
+    let (mut ours, mut theirs, mut ratios) = (vec![], vec![], vec![]);
+    for _ in 0..PEER_ROUNDS {
+        let o = time(&mut |b| fulcrum.process(b));
+        let t = time(&mut |b| trombone.synthesize(b));
+        ours.push(o);
+        theirs.push(t);
+        ratios.push(o / t);
+    }
+    let range = ratios.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), &r| (lo.min(r), hi.max(r)));
+    PeerRun {
+        ours_ns: median(&mut ours),
+        theirs_ns: median(&mut theirs),
+        ratio: median(&mut ratios),
+        ratio_range: range,
+    }
+}
+
+/// The median of `values` (the upper one of an even count), which it sorts.
+fn median(values: &mut [f64]) -> f64 {
+    values.sort_by(f64::total_cmp);
+    values[values.len() / 2]
 }

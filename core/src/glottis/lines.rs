@@ -109,6 +109,61 @@ impl Lines {
         (d, slope * v_m_per_s - self.a2_v_m_s * a_m_per_s2)
     }
 
+    /// K/M, 1/s².
+    #[inline(always)]
+    pub(crate) const fn k_per_s2(&self) -> f64 {
+        self.k_per_s2
+    }
+
+    /// The aerodynamic term of the acceleration at a state whose branch makes it a
+    /// constant, m/s²; `None` in the one branch where it is not (eq. 12's convergent
+    /// glottis, both openings open and A1 > A2, where it is `c·(A1 − A2)/A1`), and with
+    /// the paper's leaking contact, whose contact areas make it a line or a ratio of the
+    /// state in branches that no switch bounds.
+    ///
+    /// With the sealed contact the contact areas are 0, so a closed entry gives 0 (A1 = 0
+    /// is not greater than A2), a closed exit behind an open entry gives `c` ((A1 −
+    /// 0)/A1 = 1), and an open divergent glottis gives 0. Within a
+    /// step that crosses none of [`Glottis::switches`](super::Glottis::switches) the
+    /// branch holds, eq. (1) is linear, and its RK4 step is a fixed affine map of the
+    /// state ([`super::linear`]).
+    #[inline(always)]
+    pub(crate) fn constant_drive(&self, x1_m: f64, v_m_per_s: f64) -> Option<f64> {
+        if self.a1_contact_m2 != 0.0 || self.a2_contact_m2 != 0.0 {
+            return None;
+        }
+        let l1 = self.a1_x_m * x1_m + self.a1_0_m2;
+        let l2 = self.a2_x_m * x1_m + (self.a2_v_m_s * v_m_per_s + self.a2_0_m2);
+        if l1 > 0.0 && l2 <= 0.0 {
+            Some(self.force_per_kg_m_per_s2)
+        } else if l1 > 0.0 && l2 > 0.0 && l1 > l2 {
+            None
+        } else {
+            Some(0.0)
+        }
+    }
+
+    /// Eq. (1)'s acceleration with the aerodynamic term `drive` of
+    /// [`constant_drive`](Self::constant_drive), m/s²: the last line of
+    /// [`acceleration_of`](Self::acceleration_of).
+    #[inline(always)]
+    pub(crate) fn acceleration_with_drive(
+        &self,
+        x1_m: f64,
+        v_m_per_s: f64,
+        beta_per_s: f64,
+        drive: f64,
+    ) -> f64 {
+        (drive + self.supra_per_kg_m_per_s2) - (beta_per_s * v_m_per_s + self.k_per_s2 * x1_m)
+    }
+
+    /// The acceleration that does not depend on the state in a branch where
+    /// [`constant_drive`](Self::constant_drive) is `drive`: `drive + S_M·Pr/M`, m/s².
+    #[inline(always)]
+    pub(crate) fn forcing_m_per_s2(&self, drive: f64) -> f64 {
+        drive + self.supra_per_kg_m_per_s2
+    }
+
     /// Ẍ1 at (X1, Ẋ1) with net damping `beta_per_s` (from
     /// [`damping_per_s`](Self::damping_per_s)), m/s², for either exit law.
     #[inline(always)]

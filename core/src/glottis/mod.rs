@@ -5,9 +5,13 @@
 //!
 //! Integration is the classic fourth-order Runge-Kutta method (Section 3 of the paper) in
 //! physical units with a step of 1/fs, so pitch and waveform depend on the sample rate
-//! only through the integrator's O(h⁴) error.
+//! only through the integrator's O(h⁴) error. Where eq. (1) is linear (with the sealed
+//! contact, every branch but the convergent glottis), a caller that knows the step
+//! crosses no switch may take the same RK4 step as one affine map of the state
+//! ([`Glottis::advance_linear`], `linear`), equal to the four stages to rounding.
 
 mod aero;
+mod linear;
 mod lines;
 mod params;
 
@@ -18,6 +22,7 @@ pub use params::{
 use aero::Aero;
 pub use aero::Contact;
 use core::fmt;
+use linear::LinearStep;
 use lines::Lines;
 
 /// Initial entry displacement X1 that makes the paper's cases oscillate, m.
@@ -141,6 +146,8 @@ pub struct Glottis {
     contact: Contact,
     aero: Aero,
     lines: Lines,
+    /// The RK4 step of a linear branch for the latest step, k and β.
+    linear: LinearStep,
     drive_per_s: f64,
     dt_s: f64,
     x1_start_m: f64,
@@ -169,6 +176,7 @@ impl Glottis {
             contact: Contact::Paper,
             aero,
             lines: Lines::new(&params, model, &aero),
+            linear: LinearStep::default(),
             drive_per_s: 0.0,
             dt_s: 1.0 / fs_hz,
             x1_start_m,
@@ -405,6 +413,38 @@ impl Glottis {
         self.lines.acceleration(self.x1_m, self.v_m_per_s, beta)
     }
 
+    /// Ẍ1 at the current state, m/s², and the aerodynamic term if the state's branch
+    /// makes it a constant (see [`advance_linear`](Self::advance_linear)): the same
+    /// acceleration as [`acceleration_now`](Self::acceleration_now), without eq. (12)'s
+    /// division where the branch has none.
+    #[inline(always)]
+    pub fn acceleration_and_drive_now(&self) -> (f64, Option<f64>) {
+        let (x, v) = (self.x1_m, self.v_m_per_s);
+        let beta = self.lines.damping_per_s(self.drive_per_s);
+        match self.lines.constant_drive(x, v) {
+            Some(drive) => (self.lines.acceleration_with_drive(x, v, beta, drive), Some(drive)),
+            None => (self.lines.acceleration(x, v, beta), None),
+        }
+    }
+
+    /// [`advance`](Self::advance) in a branch where eq. (1) is linear, with its constant
+    /// aerodynamic term `drive` from [`acceleration_and_drive_now`](
+    /// Self::acceleration_and_drive_now): the same RK4 step as one affine map of the state
+    /// (see `glottis::linear`), equal to the staged step to rounding. The caller makes
+    /// sure the step crosses no switch ([`switches`](Self::switches)), so that the
+    /// branch holds throughout it.
+    #[inline(always)]
+    pub fn advance_linear(&mut self, h_s: f64, drive: f64) -> GlottalSample {
+        let k = self.lines.k_per_s2();
+        let beta = self.lines.damping_per_s(self.drive_per_s);
+        if !self.linear.is_for(h_s, k, beta) {
+            self.linear = LinearStep::new(h_s, k, beta);
+        }
+        let forcing = self.lines.forcing_m_per_s2(drive);
+        (self.x1_m, self.v_m_per_s) = self.linear.apply(self.x1_m, self.v_m_per_s, forcing);
+        self.observe()
+    }
+
     /// [`advance`](Self::advance) with the exit law's stage (see
     /// `Lines::acceleration_of`). Each stage's X1 depends on the acceleration two stages
     /// back and its Ẋ1 on the one before, which is what lets the X1 part of a stage run
@@ -535,6 +575,52 @@ mod tests {
             assert!(peak > 0.0);
             assert!(worst < 1e-3 * peak, "{model}: {worst} vs peak {peak}");
         }
+    }
+
+    #[test]
+    fn a_linear_branch_steps_as_the_staged_rk4() {
+        // Driven folds of both models with the sealed contact, swinging through every
+        // branch: wherever a step crosses no switch and the branch is linear, the affine
+        // step lands where the four stages do.
+        let mut linear_steps = [0usize; 2];
+        for (i, model) in Model::ALL.into_iter().enumerate() {
+            let mut p = GlottisParams::table2_wave();
+            p.x0_m = 1e-4;
+            let mut g = Glottis::new(model, p, 96_000.0, 1e-3).unwrap();
+            g.set_contact(Contact::Sealed);
+            g.set_drive(g.damping_per_mass_per_s() + 40.0);
+            let h = 1.0 / 96_000.0;
+            let mut seen_drives = [false; 2];
+            for _ in 0..20_000 {
+                let (a, drive) = g.acceleration_and_drive_now();
+                let staged_a = g.acceleration_now();
+                assert!((a - staged_a).abs() <= 1e-14 * staged_a.abs(), "{a} vs {staged_a}");
+                let near = g.switches_at(a).iter().any(|(s, rate)| s.abs() <= 2.0 * rate.abs() * h);
+                if let (false, Some(drive)) = (near, drive) {
+                    let mut staged = g.clone();
+                    let want = staged.advance(h);
+                    let got = g.clone().advance_linear(h, drive);
+                    let (x, v) = (want.x1_m.abs() + 1e-6, staged.state().1.abs() + 1e-3);
+                    assert!(
+                        (got.x1_m - want.x1_m).abs() < 1e-12 * x,
+                        "{model}: {got:?} vs {want:?}"
+                    );
+                    assert!(
+                        (got.u_m3_per_s - want.u_m3_per_s).abs()
+                            < 1e-12 * (want.u_m3_per_s.abs() + 1e-9)
+                    );
+                    let mut lin = g.clone();
+                    lin.advance_linear(h, drive);
+                    assert!((lin.state().1 - staged.state().1).abs() < 1e-12 * v);
+                    seen_drives[usize::from(drive != 0.0)] = true;
+                    linear_steps[i] += 1;
+                }
+                g.advance(h);
+            }
+            assert!(seen_drives[0] && seen_drives[1], "{model}: branches {seen_drives:?}");
+        }
+        // Most steps of a swinging fold are in a linear branch.
+        assert!(linear_steps.iter().all(|&n| n > 10_000), "{linear_steps:?}");
     }
 
     #[test]

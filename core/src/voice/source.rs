@@ -266,13 +266,19 @@ impl Fold {
         // Only a switch the step can reach needs the copy to retry from.
         let mut near = 0u8;
         // The acceleration here is the step's first stage too.
-        let a = self.glottis.acceleration_now();
+        let (a, drive) = self.glottis.acceleration_and_drive_now();
         for (i, (s, rate)) in self.glottis.switches_at(a).into_iter().enumerate() {
             if s.abs() <= 2.0 * rate.abs() * h_s {
                 near |= 1 << i;
             }
         }
-        if near == 0 { self.glottis.advance_from(h_s, a) } else { self.split_from(h_s, near, 0) }
+        match (near, drive) {
+            // A step that crosses no switch stays in its branch; where the branch is
+            // linear, the step is one affine map.
+            (0, Some(drive)) => self.glottis.advance_linear(h_s, drive),
+            (0, None) => self.glottis.advance_from(h_s, a),
+            _ => self.split_from(h_s, near, 0),
+        }
     }
 
     /// Advances by `h_s`, split at the crossings of the switches in `near` from the
