@@ -228,6 +228,15 @@ fn voice_sweep(scale: f64) -> Vec<(usize, f64)> {
     const BLOCK: usize = 128;
     let mut rows = Vec::new();
     println!("voices, ns per voice-sample (median of 9 runs), ns per output sample");
+    // The first row's runs are a few milliseconds each: a core that has been idle would
+    // time them before it reaches its working clock, so it works for a while first.
+    let mut warm = sounding_engine(8);
+    let mut buf = [0.0f32; BLOCK];
+    let start = Instant::now();
+    while start.elapsed().as_secs_f64() < 0.3 * scale.min(1.0) {
+        warm.process(&mut buf);
+    }
+    black_box(&buf);
     for n in [1usize, 2, 4, 8, 16, 32, 64] {
         let mut e = sounding_engine(n);
         assert_eq!(e.active_voices(), chord(n).len());
