@@ -233,14 +233,13 @@ fn voice_sweep(scale: f64) -> Vec<(usize, f64)> {
     let mut warm = sounding_engine(8);
     let mut buf = [0.0f32; BLOCK];
     let start = Instant::now();
-    while start.elapsed().as_secs_f64() < 0.3 * scale.min(1.0) {
+    while start.elapsed().as_secs_f64() < 0.3 * scale {
         warm.process(&mut buf);
     }
     black_box(&buf);
     for n in [1usize, 2, 4, 8, 16, 32, 64] {
         let mut e = sounding_engine(n);
         assert_eq!(e.active_voices(), chord(n).len());
-        let mut buf = [0.0f32; BLOCK];
         let blocks = ((0.25 * FS_HZ * scale) as usize / BLOCK).max(2);
         let mut runs: Vec<f64> = (0..9)
             .map(|_| {
