@@ -853,13 +853,13 @@ fn a_vowel_moved_while_another_tract_sounds_is_what_a_switch_to_it_sings() {
     assert_sings_like("tube after a morph moved on the formant filter", &got, &want, &before, 1e-3);
 }
 
-/// `Engine::process` interleaves the source steps of several voices; each voice's sample
-/// must still be the one `Engine::tick` computes alone, bit for bit: a chord of eleven
-/// voices (three groups of interleaved voices, the last one short), released at different
-/// times so that voices ringing out and sounding share a group, through a change of model
-/// and of tract mid-chord.
+/// `Engine::process` renders each voice through a piece of a block before the next voice;
+/// every output sample must still be the one `Engine::tick` computes sample by sample, bit
+/// for bit: a chord of eleven voices, released at different times so that voices ringing
+/// out and sounding sum into the same samples, through a change of model and of tract
+/// mid-chord.
 #[test]
-fn interleaved_voices_are_bit_for_bit_the_voices_ticked_one_by_one() {
+fn voices_rendered_piece_by_piece_are_bit_for_bit_the_voices_ticked_sample_by_sample() {
     let fs = 48_000.0;
     let patch = Patch { voices: 11, ..Patch::default() };
     let mut by_tick = engine(patch, fs);

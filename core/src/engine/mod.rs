@@ -25,8 +25,8 @@ pub use midi::MidiInput;
 
 use crate::monitor::{Observer, ScopeFrame};
 use crate::voice::{
-    Begun, MAX_VOICES, OUTPUT_FULL_SCALE_PA, OUTPUT_LIMIT, Patch, Stage, Voice, VoiceControls,
-    VoiceError, VoiceMode, VoiceSettings,
+    MAX_VOICES, OUTPUT_FULL_SCALE_PA, OUTPUT_LIMIT, Patch, Stage, Voice, VoiceControls, VoiceError,
+    VoiceMode, VoiceSettings,
 };
 use controls::{Controls, Period};
 use expression::NoteExpr;
@@ -444,11 +444,10 @@ impl Engine {
 
     /// Fills `out` with the next samples. Never allocates, locks or panics.
     ///
-    /// The block is rendered in pieces that end where a control period ends, up to four
-    /// voices at a time with their oversampled source steps interleaved: the voices'
-    /// state stays in cache for a whole piece, one voice's chain of RK4 stages runs while
-    /// another's waits on a division, and a sleeping voice is skipped once per piece
-    /// instead of being visited on every sample.
+    /// The block is rendered in pieces that end where a control period ends, each voice
+    /// through a whole piece before the next: a voice's state stays in the caches while
+    /// it runs, and a sleeping voice is skipped once per piece instead of being visited
+    /// on every sample.
     ///
     /// A mono output is every voice at its own level, whatever its pan.
     pub fn process(&mut self, out: &mut [f32]) {
@@ -588,36 +587,32 @@ impl Engine {
         let focus = if O::ACTIVE { self.focus() } else { None };
         // Each voice at its own level (mono), and into the left and right channels.
         let mut out_pa = [[0.0; CONTROL_PERIOD]; 3];
-        // A sleeping voice stays asleep until an event, and events come between calls.
-        let mut awake: [Option<(usize, &mut Voice)>; MAX_VOICES] = [const { None }; _];
-        let mut n_awake = 0;
-        for (i, v) in self.voices.iter_mut().enumerate().filter(|(_, v)| !v.is_asleep()) {
-            awake[n_awake] = Some((i, v));
-            n_awake += 1;
-        }
         let notes = &self.notes;
-        for lanes in awake[..n_awake].chunks_mut(LANES) {
-            for (s, f) in frames[..n].iter_mut().enumerate() {
+        // Voice by voice, each for the whole call: a voice's state stays in the caches
+        // while it runs, and its sum into each sample is added in the voices' order, as
+        // sample by sample. A sleeping voice stays asleep until an event, and events come
+        // between calls.
+        let awake = self.voices.iter_mut().enumerate().filter(|(_, v)| !v.is_asleep());
+        for (i, v) in awake {
+            let note = &notes[i];
+            let focused = focus == Some(i);
+            for s in 0..n {
                 let (c, _) = &controls[s * stride];
                 let fraction = (offset + s + 1) as f64 / CONTROL_PERIOD as f64;
-                let ys = tick_lanes(lanes, p, c, notes, fraction, |i, v| {
-                    if focus == Some(i) {
-                        *f = ScopeFrame::of(&v.glottal_state(), v.key().unwrap_or(0));
-                    }
-                });
-                for (lane, y) in lanes.iter().zip(ys) {
-                    let Some((i, _)) = lane else { continue };
-                    let note = &notes[*i];
-                    if note.active {
-                        let (g, l, r) = note.gains(fraction);
-                        out_pa[0][s] += g * y;
-                        out_pa[1][s] += g * l * y;
-                        out_pa[2][s] += g * r * y;
-                    } else {
-                        out_pa[0][s] += y;
-                        out_pa[1][s] += y;
-                        out_pa[2][s] += y;
-                    }
+                if note.active {
+                    let y = v.tick(p, &note.controls(c, fraction));
+                    let (g, l, r) = note.gains(fraction);
+                    out_pa[0][s] += g * y;
+                    out_pa[1][s] += g * l * y;
+                    out_pa[2][s] += g * r * y;
+                } else {
+                    let y = v.tick(p, c);
+                    out_pa[0][s] += y;
+                    out_pa[1][s] += y;
+                    out_pa[2][s] += y;
+                }
+                if focused {
+                    frames[s] = ScopeFrame::of(&v.glottal_state(), v.key().unwrap_or(0));
                 }
             }
         }
@@ -694,56 +689,4 @@ pub const SILENCE: f64 = f32::MIN_POSITIVE as f64;
 #[inline]
 fn flush_to_silence(x: f64) -> f64 {
     if x.abs() < SILENCE { 0.0 } else { x }
-}
-
-/// Voices whose source steps [`Engine::process`] interleaves.
-const LANES: usize = 4;
-
-/// One sample of up to [`LANES`] voices, each `(index, voice)`, returned in the order
-/// given, each voice with its own controls where it has any (`notes`, `fraction` of
-/// the way through the period) and `c` otherwise; `seen` is shown each voice after its
-/// sample.
-///
-/// Each voice's sample is what [`Voice::tick`] computes, in the same order, so the output
-/// is the same bit for bit; only the voices' oversampled source steps are interleaved, step
-/// by step, so that the processor works on several independent chains of arithmetic at
-/// once instead of waiting on one voice's divisions.
-#[inline]
-fn tick_lanes(
-    lanes: &mut [Option<(usize, &mut Voice)>],
-    p: &Patch,
-    c: &VoiceControls,
-    notes: &[NoteExpr],
-    fraction: f64,
-    mut seen: impl FnMut(usize, &Voice),
-) -> [f64; LANES] {
-    let mut begun = [Begun::Done(0.0); LANES];
-    for (lane, b) in lanes.iter_mut().zip(&mut begun) {
-        if let Some((i, v)) = lane {
-            let note = &notes[*i];
-            *b = if note.active {
-                v.begin_tick(p, &note.controls(c, fraction))
-            } else {
-                v.begin_tick(p, c)
-            };
-        }
-    }
-    // Each voice takes its own number of steps (a sample whose fold ran away has none
-    // left); a step of a voice that is done is nothing.
-    let steps = begun.iter().map(Begun::steps_left).max().unwrap_or(0);
-    for _ in 0..steps {
-        for (lane, b) in lanes.iter_mut().zip(&mut begun) {
-            if let Some((_, v)) = lane {
-                v.substep(b);
-            }
-        }
-    }
-    let mut out = [0.0; LANES];
-    for ((lane, b), o) in lanes.iter_mut().zip(&mut begun).zip(&mut out) {
-        if let Some((i, v)) = lane {
-            *o = v.end_tick(b);
-            seen(*i, v);
-        }
-    }
-    out
 }

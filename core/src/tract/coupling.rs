@@ -30,6 +30,11 @@
 //! mode); the tube recovers `G = U0/√Ps` with the Ps of the same sample. No flow passes
 //! at Ps = 0 (the source's area is not known then, and its pressure envelope is silent).
 
+/// 1/√Ps, 0 at Ps = 0.
+fn inv_sqrt(ps_pa: f64) -> f64 {
+    if ps_pa > 0.0 { 1.0 / ps_pa.sqrt() } else { 0.0 }
+}
+
 /// The coupled glottal end's state; see [the module docs](self).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct GlottalEnd {
@@ -63,14 +68,24 @@ impl Default for GlottalEnd {
 }
 
 impl GlottalEnd {
-    /// The subglottal pressure for the steps to come, Pa.
+    /// The subglottal pressure for the steps to come, Pa. Its 1/√Ps is taken only while
+    /// coupled (the uncoupled tube has no use for it, and Ps moves on every sample of a
+    /// note), and on coupling ([`set_coupled`](Self::set_coupled)).
     #[inline]
     pub fn set_subglottal_pressure(&mut self, ps_pa: f64) {
         let ps = if ps_pa.is_finite() { ps_pa.max(0.0) } else { 0.0 };
         if ps != self.ps_pa {
             self.ps_pa = ps;
-            self.inv_sqrt_ps = if ps > 0.0 { 1.0 / ps.sqrt() } else { 0.0 };
+            if self.coupled {
+                self.inv_sqrt_ps = inv_sqrt(ps);
+            }
         }
+    }
+
+    /// Couples the glottal end (or uncouples it) with the Ps set last.
+    pub fn set_coupled(&mut self, coupled: bool) {
+        self.coupled = coupled;
+        self.inv_sqrt_ps = inv_sqrt(self.ps_pa);
     }
 
     /// Silence: no flow, no pressure (the coupling and Ps are kept).

@@ -645,7 +645,7 @@ impl Tube {
     /// 99 dB less than the signal (`golden_tube` in `core/tests/vowels.rs`), and the
     /// resonances of the impulse response match the f64 frequency-domain model within
     /// 1e−4 (`offline::tube_response`).
-    #[inline]
+    #[inline(always)]
     fn step(&mut self, u: f64) -> f64 {
         let n = self.n;
         let g = self.loss_gain;
@@ -930,7 +930,7 @@ impl Tube {
     /// the glottis adds its own, varying loss on top, as in a real voice.
     pub fn set_coupled(&mut self, coupled: bool) {
         if coupled != self.glottal_end.coupled {
-            self.glottal_end.coupled = coupled;
+            self.glottal_end.set_coupled(coupled);
             self.loss_gain = self.loss_gain_now();
             self.update_coefficients();
         }

@@ -713,12 +713,18 @@ impl Voice {
         self.catch_up_length();
     }
 
-    /// Lays both tubes at the length asked for, if it moved while they were not in use.
+    /// Lays each tube at the length asked for, if it moved while they were not in use: a
+    /// tube already at that length keeps its layout (a voice woken by a note is handed
+    /// the shared length whether or not it moved, and laying a tube anew costs an
+    /// exponential and a mean of logarithms per section, with a glide of its shape after).
     fn catch_up_length(&mut self) {
         if self.length_pending {
             self.length_pending = false;
-            self.tracts.set_tube_length_cm(0, self.length_target_cm);
-            self.tracts.set_tube_length_cm(1, self.length_target_cm);
+            for i in 0..2 {
+                if self.tracts.tube_length_cm[i] != self.length_target_cm {
+                    self.tracts.set_tube_length_cm(i, self.length_target_cm);
+                }
+            }
         }
     }
 
@@ -757,8 +763,8 @@ impl Voice {
 
     /// One output sample, Pa at the listener. Never allocates, locks or panics.
     ///
-    /// The same as [`begin_tick`](Self::begin_tick), the source's steps, then
-    /// [`end_tick`](Self::end_tick).
+    /// In three parts: the envelope, pitch and pressure (`begin_tick`), the source's
+    /// oversampled steps, then the aspiration and the tract (`end_sample`).
     #[inline]
     pub fn tick(&mut self, patch: &Patch, controls: &VoiceControls) -> f64 {
         match self.begin_tick(patch, controls) {
@@ -772,21 +778,9 @@ impl Voice {
         }
     }
 
-    /// One oversampled step of the source for a sample begun with
-    /// [`begin_tick`](Self::begin_tick); nothing once its steps are done.
-    #[inline]
-    pub fn substep(&mut self, begun: &mut Begun) {
-        if let Begun::Source(sample) = begun {
-            self.source.substep(&mut sample.steps);
-        }
-    }
-
     /// The first part of a sample: envelope, pitch and pressure, up to the source's steps.
-    /// The engine interleaves the steps of several voices (see
-    /// [`VoiceSource::begin`]) and then ends each one's sample with
-    /// [`end_tick`](Self::end_tick).
     #[inline]
-    pub fn begin_tick(&mut self, patch: &Patch, controls: &VoiceControls) -> Begun {
+    fn begin_tick(&mut self, patch: &Patch, controls: &VoiceControls) -> Begun {
         self.follow_length();
         if self.envelope.stage() == Stage::Idle && self.tract_fade == 0.0 {
             // Let the tract ring out after the source has stopped, then sleep.
@@ -885,16 +879,6 @@ impl Voice {
         })
     }
 
-    /// The last part of a sample whose source steps are done: aspiration and the tract,
-    /// Pa at the listener.
-    #[inline]
-    pub fn end_tick(&mut self, begun: &Begun) -> f64 {
-        match begun {
-            Begun::Done(out) => *out,
-            Begun::Source(sample) => self.end_sample(sample),
-        }
-    }
-
     #[inline]
     fn end_sample(&mut self, sample: &SourceSample) -> f64 {
         // Aspiration: band-limited noise carried by the flow, so it is loudest while the
@@ -973,28 +957,18 @@ impl Voice {
     }
 }
 
-/// A sample in progress between [`Voice::begin_tick`] and [`Voice::end_tick`].
+/// A sample in progress between [`Voice::begin_tick`] and [`Voice::end_sample`].
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Begun {
+enum Begun {
     /// The voice had no source to step (it rings out or sleeps): its output.
     Done(f64),
     /// The source's steps to take, then the rest of the sample.
     Source(SourceSample),
 }
 
-impl Begun {
-    /// The source steps still to take before [`Voice::end_tick`].
-    pub const fn steps_left(&self) -> usize {
-        match self {
-            Self::Done(_) => 0,
-            Self::Source(sample) => sample.steps.left(),
-        }
-    }
-}
-
-/// What [`Voice::end_tick`] needs from the first part of a source sample.
+/// What [`Voice::end_sample`] needs from the first part of a source sample.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SourceSample {
+struct SourceSample {
     steps: Steps,
     breathiness: f64,
     /// The length of glottis that carries the flow over the patch's (the level across the

@@ -222,7 +222,7 @@ impl Fold {
     }
 
     /// Steps the fold by `h_s` of its own time and returns its flow one step back, m³/s.
-    #[inline]
+    #[inline(always)]
     fn step(&mut self, h_s: f64, blamp: bool) -> f64 {
         let prev = self.last;
         let cur = self.advance_across_switches(h_s);
@@ -808,10 +808,8 @@ impl VoiceSource {
 
     /// Sets up one output sample's oversampled steps for `control`.
     ///
-    /// A sample in three parts lets a caller interleave the steps of several sources
-    /// (see [`Engine::process`](crate::engine::Engine::process)): each source's steps are
-    /// one chain of dependent arithmetic, and independent chains side by side keep the
-    /// processor busy where one alone waits on its divisions.
+    /// A sample in three parts lets the voice set its controls before the steps and
+    /// read the flow after them ([`Voice::tick`](crate::voice::Voice::tick)).
     #[inline]
     pub fn begin(&mut self, control: &SourceControl) -> Steps {
         let os = self.oversampling();
