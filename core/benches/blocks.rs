@@ -6,7 +6,7 @@
 //!    voice (cycle-by-cycle regulation, vowel glides, note starts) is in the run. The same
 //!    events are played several times and each block keeps its fastest time, which
 //!    removes the preemption of a shared machine and leaves the cost of the work itself;
-//!    the raw worst is printed too.
+//!    the raw worst is printed too, and where the slowest blocks fall in their chord.
 //! 2. **Denormals**: the cost of a voice per 64-sample block while it sounds, while its
 //!    release decays and while its tube rings out, against its sustained cost.
 //! 3. **Cost per voice against the number of voices** (1 to 64, 128-sample blocks): the
@@ -63,10 +63,15 @@ fn main() {
     }
 }
 
+/// Blocks of `block` samples per chord of the chord scene: a new chord every 0.25 s.
+fn blocks_per_chord(block: usize) -> usize {
+    (0.25 * FS_HZ) as usize / block
+}
+
 /// The chord scene: 8 voices, a new chord of 4 notes every 0.25 s with the last one
 /// released, so voices start, release and are stolen throughout.
 fn scene_events(blocks: usize, block: usize) -> Vec<Vec<Event>> {
-    let per_chord = (0.25 * FS_HZ) as usize / block;
+    let per_chord = blocks_per_chord(block);
     let mut events = vec![Vec::new(); blocks];
     let mut prev: Vec<u8> = Vec::new();
     for (i, slot) in events.iter_mut().enumerate() {
@@ -119,6 +124,15 @@ fn worst_block(scale: f64) {
     let mut sorted = best.clone();
     sorted.sort_by(f64::total_cmp);
     let p999 = sorted[((blocks as f64 * 0.999) as usize).min(blocks - 1)];
+    // Where the slowest blocks fall: a chord change is block 0 of its chord.
+    let per_chord = blocks_per_chord(BLOCK);
+    let mut slowest: Vec<usize> = (0..blocks).collect();
+    slowest.sort_by(|&a, &b| best[b].total_cmp(&best[a]));
+    let listed: Vec<String> = slowest[..5.min(blocks)]
+        .iter()
+        .map(|&i| format!("{} ({:.0} us)", i % per_chord, best[i] * 1e6))
+        .collect();
+    println!("slowest blocks, by their place in their chord: {}", listed.join(", "));
     println!(
         "worst block, 8 voices, {seconds:.1} s in {BLOCK}-sample blocks: mean {:.1} us, \
          worst {:.1} us = {:.2} x mean, 99.9th percentile {:.2} x mean \
