@@ -38,8 +38,9 @@ fn inv_sqrt(ps_pa: f64) -> f64 {
 /// The coupled glottal end's state; see [the module docs](self).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct GlottalEnd {
-    /// Coupled (this module) or the constant glottal reflection of the uncoupled tube.
-    pub coupled: bool,
+    /// Coupled (this module) or the constant glottal reflection of the uncoupled tube:
+    /// set by [`set_coupled`](Self::set_coupled), which keeps `inv_sqrt_ps` with it.
+    coupled: bool,
     /// Ps of the sample in progress, Pa.
     ps_pa: f64,
     /// 1/√Ps, 0 at Ps = 0, 1/√Pa.
@@ -80,6 +81,11 @@ impl GlottalEnd {
                 self.inv_sqrt_ps = inv_sqrt(ps);
             }
         }
+    }
+
+    /// Whether the glottal end is coupled.
+    pub const fn coupled(&self) -> bool {
+        self.coupled
     }
 
     /// Couples the glottal end (or uncouples it) with the Ps set last.
@@ -125,7 +131,8 @@ mod tests {
     use super::*;
 
     fn end(ps_pa: f64, z_first: f64) -> GlottalEnd {
-        let mut e = GlottalEnd { coupled: true, ..GlottalEnd::default() };
+        let mut e = GlottalEnd::default();
+        e.set_coupled(true);
         e.set_subglottal_pressure(ps_pa);
         e.set_impedance(z_first);
         e

@@ -349,7 +349,7 @@ impl Tube {
             AreaFunction { source: "", section_length_m: 0.01, areas_m2: self.shape_a.clone() };
         let (b, x) = (self.shape_b.clone(), self.morph);
         let mut tube = Self::new(fs_hz, self.params, &shape)?;
-        tube.set_coupled(self.glottal_end.coupled);
+        tube.set_coupled(self.glottal_end.coupled());
         tube.store_shapes(&shape.areas_m2, &b);
         tube.morph = x;
         tube.layout();
@@ -690,7 +690,7 @@ impl Tube {
         let phi = self.frac;
         let arriving_glottis = (1.0 - phi) * arriving_section + phi * self.glottis_in_prev;
         self.glottis_in_prev = arriving_section;
-        let leaving = if self.glottal_end.coupled {
+        let leaving = if self.glottal_end.coupled() {
             self.glottal_end.leaving(arriving_glottis, u)
         } else {
             self.params.glottal_reflection * arriving_glottis + self.inject * u
@@ -929,7 +929,7 @@ impl Tube {
     /// uncoupled tube (and a released note's ring dies away as fast), and while it is open
     /// the glottis adds its own, varying loss on top, as in a real voice.
     pub fn set_coupled(&mut self, coupled: bool) {
-        if coupled != self.glottal_end.coupled {
+        if coupled != self.glottal_end.coupled() {
             self.glottal_end.set_coupled(coupled);
             self.loss_gain = self.loss_gain_now();
             self.update_coefficients();
@@ -938,7 +938,7 @@ impl Tube {
 
     /// Whether the glottal end is coupled ([`set_coupled`](Self::set_coupled)).
     pub const fn coupled(&self) -> bool {
-        self.glottal_end.coupled
+        self.glottal_end.coupled()
     }
 
     /// The subglottal pressure Ps of the coupled flow for the steps to come, Pa (no
@@ -952,20 +952,20 @@ impl Tube {
     /// what the coupled glottis feels (0 uncoupled, where the glottis is the paper's,
     /// opening into free air).
     pub const fn supraglottal_pressure_pa(&self) -> f64 {
-        if self.glottal_end.coupled { self.glottal_end.supra_pa } else { 0.0 }
+        if self.glottal_end.coupled() { self.glottal_end.supra_pa } else { 0.0 }
     }
 
     /// The flow through the glottis of the latest step, m³/s (coupled; 0 uncoupled,
     /// whose flow is the source's).
     pub const fn coupled_flow_m3_per_s(&self) -> f64 {
-        if self.glottal_end.coupled { self.glottal_end.flow_m3_per_s } else { 0.0 }
+        if self.glottal_end.coupled() { self.glottal_end.flow_m3_per_s } else { 0.0 }
     }
 
     /// The per-step loss gain: the walls' bandwidth, and when coupled the glottal
     /// reflection's (see [`set_coupled`](Self::set_coupled)).
     fn loss_gain_now(&self) -> f64 {
         let p = &self.params;
-        let glottal_hz = if self.glottal_end.coupled {
+        let glottal_hz = if self.glottal_end.coupled() {
             let r = p.glottal_reflection.max(MIN_COUPLED_REFLECTION);
             -r.ln() * p.speed_of_sound_m_per_s
                 / (2.0 * core::f64::consts::PI * p.tract_length_cm / 100.0)

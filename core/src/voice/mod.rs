@@ -770,9 +770,7 @@ impl Voice {
         match self.begin_tick(patch, controls) {
             Begun::Done(out) => out,
             Begun::Source(mut sample) => {
-                while sample.steps.left() > 0 {
-                    self.source.substep(&mut sample.steps);
-                }
+                self.source.take_steps(&mut sample.steps);
                 self.end_sample(&sample)
             }
         }

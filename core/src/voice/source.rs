@@ -413,7 +413,7 @@ impl CycleTracker {
 }
 
 /// One output sample's oversampled steps in progress: set up by [`VoiceSource::begin`],
-/// advanced by [`VoiceSource::substep`], read by [`VoiceSource::finish`].
+/// taken by [`VoiceSource::take_steps`], read by [`VoiceSource::finish`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Steps {
     /// The model time of one step, s.
@@ -431,11 +431,6 @@ pub struct Steps {
 }
 
 impl Steps {
-    /// The steps still to take.
-    pub const fn left(&self) -> usize {
-        self.left
-    }
-
     /// The flow of each step taken, oldest first, m³/s: once the steps are done, the
     /// sample's flow at the source's own rate, `os` times the output rate, before the
     /// decimator (0 if the fold ran away). See [`VoiceSource::own_rate_delay_samples`].
@@ -795,14 +790,12 @@ impl VoiceSource {
 
     /// One output sample of glottal flow, m³/s. Never allocates, locks or panics.
     ///
-    /// The same as [`begin`](Self::begin), [`substep`](Self::substep) until the sample's
-    /// steps are done, then [`finish`](Self::finish).
+    /// The same as [`begin`](Self::begin), [`take_steps`](Self::take_steps), then
+    /// [`finish`](Self::finish).
     #[inline]
     pub fn tick(&mut self, control: &SourceControl) -> f64 {
         let mut steps = self.begin(control);
-        while steps.left > 0 {
-            self.substep(&mut steps);
-        }
+        self.take_steps(&mut steps);
         self.finish(&steps)
     }
 
@@ -831,10 +824,19 @@ impl VoiceSource {
         }
     }
 
+    /// The oversampled steps of the sample `steps` was begun for that are still to take
+    /// (none once a fold that ran away has stopped the sample).
+    #[inline]
+    pub fn take_steps(&mut self, steps: &mut Steps) {
+        while steps.left > 0 {
+            self.substep(steps);
+        }
+    }
+
     /// One oversampled step of the sample `steps` was begun for; nothing once its steps
     /// are done.
     #[inline]
-    pub fn substep(&mut self, steps: &mut Steps) {
+    fn substep(&mut self, steps: &mut Steps) {
         if steps.left == 0 {
             return;
         }
