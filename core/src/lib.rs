@@ -17,6 +17,9 @@ pub mod vowel;
 // The parameter table, which both halves read: its rows, and the table made of them.
 mod param_rows;
 pub mod params;
+// The error of a value a parameter cannot take, which both the glottis and the table give.
+mod value_error;
+pub use value_error::ValueError;
 
 // Offline: measurements, the paper's cases, simulations, preset files.
 pub mod offline;

@@ -12,7 +12,7 @@ use crate::vowel::{FormantTarget, Speaker, TunedShapes, Vowel, VowelData};
 use core::fmt;
 
 /// Tract length of each voice's tuned shapes, cm, by [`Speaker::index`]. The man's is
-/// the instrument's default ([`DEFAULT_TRACT_LENGTH_CM`]); the woman's and the child's are
+/// the instrument's default ([`DEFAULT_TRACT_LENGTH_CM`](crate::tract::DEFAULT_TRACT_LENGTH_CM)); the woman's and the child's are
 /// the man's scaled by the mean ratio of their formants to the men's over all thirty
 /// formants of Peterson & Barney's table (0.862 and 0.742: 14.7 and 12.6 cm), the length
 /// of a tract that gave their formants by uniform scaling alone (Fant 1966, "A note on

@@ -3,6 +3,9 @@
 //! keep the output independent of where blocks are split, pan places a note, and an
 //! offset of a row that is not per-note is ignored.
 
+mod common;
+
+use common::host::render_split;
 use fulcrum_core::engine::{Engine, Event, Expression, NoteRef, NoteTag};
 use fulcrum_core::params::Param;
 use fulcrum_core::voice::Patch;
@@ -38,18 +41,10 @@ fn performance() -> Vec<(usize, Event)> {
 fn render(events: &[(usize, Event)], n: usize, block: usize) -> (Vec<f32>, Vec<f32>) {
     let mut e = engine();
     let (mut l, mut r) = (vec![0.0f32; n], vec![0.0f32; n]);
-    let mut next = 0;
-    let mut pos = 0;
-    while pos < n {
-        while next < events.len() && events[next].0 <= pos {
-            e.handle(events[next].1);
-            next += 1;
-        }
-        let until = events.get(next).map_or(n, |ev| ev.0).min(n).min(pos + block);
-        let end = until.max(pos + 1);
-        e.process_stereo(&mut l[pos..end], &mut r[pos..end]);
-        pos = end;
-    }
+    let handle = |e: &mut Engine, ev: &Event| e.handle(*ev);
+    render_split(&mut e, events, n, block, handle, |e, span| {
+        e.process_stereo(&mut l[span.clone()], &mut r[span]);
+    });
     (l, r)
 }
 

@@ -22,6 +22,7 @@ use proptest::prelude::*;
 mod common;
 
 use common::alloc::{allocations, assert_counting};
+use common::host::render_split;
 use common::random::{random_event, random_patch};
 
 /// Every numeric field of a patch, in a fixed order, as a mutable reference.
@@ -265,23 +266,8 @@ fn render_in_blocks(patch: Patch, fs: f64, block: usize, seconds: f64) -> Vec<f3
         (at(0.2), Event::NoteOff { key: 64 }),
     ];
     let mut out = vec![0.0f32; n];
-    let mut pos = 0;
-    let mut next = 0;
-    while pos < n {
-        while next < events.len() && events[next].0 <= pos {
-            e.handle(events[next].1);
-            next += 1;
-        }
-        let until_event = events.get(next).map_or(n, |ev| ev.0);
-        let len =
-            if block == 0 { until_event.min(n) - pos } else { block.min(until_event.min(n) - pos) };
-        if block == 0 {
-            // An empty call between two real ones changes nothing.
-            e.process(&mut []);
-        }
-        e.process(&mut out[pos..pos + len.max(1).min(n - pos)]);
-        pos += len.max(1).min(n - pos);
-    }
+    let handle = |e: &mut Engine, ev: &Event| e.handle(*ev);
+    render_split(&mut e, &events, n, block, handle, |e, span| e.process(&mut out[span]));
     out
 }
 

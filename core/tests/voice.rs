@@ -16,6 +16,7 @@ use fulcrum_core::vowel::Vowel;
 mod common;
 
 use common::alloc::{allocations, assert_counting};
+use common::host::render_split;
 use common::random::{random_event, random_patch};
 
 const RATES_HZ: [f64; 2] = [48_000.0, 44_100.0];
@@ -382,23 +383,13 @@ enum Action {
 /// event's offset as a host does.
 fn render_in_blocks(fs_hz: f64, block: usize, seconds: f64) -> Vec<f32> {
     let mut e = engine(Patch::default(), fs_hz);
-    let events = sequence(fs_hz);
     let mut out = vec![0.0f32; (seconds * fs_hz) as usize];
-    let mut next = 0;
-    let mut pos = 0;
-    while pos < out.len() {
-        while next < events.len() && events[next].0 <= pos {
-            match &events[next].1 {
-                Action::Event(ev) => e.handle(*ev),
-                Action::Patch(p) => e.set_patch(p),
-            }
-            next += 1;
-        }
-        let boundary = events.get(next).map_or(out.len(), |(at, _)| (*at).min(out.len()));
-        let end = (pos + block).min(boundary.max(pos + 1)).min(out.len());
-        e.process(&mut out[pos..end]);
-        pos = end;
-    }
+    let apply = |e: &mut Engine, action: &Action| match action {
+        Action::Event(ev) => e.handle(*ev),
+        Action::Patch(p) => e.set_patch(p),
+    };
+    let n = out.len();
+    render_split(&mut e, &sequence(fs_hz), n, block, apply, |e, span| e.process(&mut out[span]));
     out
 }
 

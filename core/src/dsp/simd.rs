@@ -104,8 +104,8 @@ fn mul_add<const FMA: bool>(a: f32, b: f32, c: f32) -> f32 {
 }
 
 /// Junctions scattered per iteration of the AVX2 loop, one register. A tube lays its
-/// junctions out in whole groups of this many, so the scalar remainder of
-/// [`scatter_lanes`] runs only for other callers.
+/// junctions out in whole groups of this many, so the scalar remainder of the loop runs
+/// only for other callers.
 pub const SCATTER_GROUP: usize = 8;
 
 /// The common length of [`Simd::scatter`]'s slices.

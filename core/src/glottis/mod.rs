@@ -15,10 +15,9 @@ mod linear;
 mod lines;
 mod params;
 
-pub use params::{
-    DEFAULT_KT, DEFAULT_SM_M2, DEFAULT_TAU_S, GlottisParams, ParamError, ParamId, ParamSpec,
-};
+pub use params::{DEFAULT_KT, DEFAULT_SM_M2, DEFAULT_TAU_S, GlottisParams, ParamId, ParamSpec};
 
+use crate::ValueError;
 use aero::Aero;
 pub use aero::Contact;
 use core::fmt;
@@ -92,7 +91,7 @@ pub struct GlottalSample {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum ConfigError {
     /// A parameter is out of its range.
-    Param(ParamError),
+    Param(ValueError),
     /// The sample rate is not a finite number within 1 kHz to 1.536 MHz.
     SampleRate(f64),
     /// The initial displacement is not finite or not within ±1 cm.
@@ -116,8 +115,8 @@ impl fmt::Display for ConfigError {
 
 impl std::error::Error for ConfigError {}
 
-impl From<ParamError> for ConfigError {
-    fn from(e: ParamError) -> Self {
+impl From<ValueError> for ConfigError {
+    fn from(e: ValueError) -> Self {
         Self::Param(e)
     }
 }
@@ -258,7 +257,7 @@ impl Glottis {
     /// only the two aerodynamic constants that depend on it, so a voice may set Ps on
     /// every sample.
     #[inline]
-    pub fn set_param(&mut self, id: ParamId, value: f64) -> Result<(), ParamError> {
+    pub fn set_param(&mut self, id: ParamId, value: f64) -> Result<(), ValueError> {
         if self.params.get(id) == value {
             return Ok(());
         }
@@ -300,7 +299,7 @@ impl Glottis {
 
     /// Replaces every parameter (checked; unchanged on error). Never allocates.
     #[inline]
-    pub fn set_params(&mut self, params: GlottisParams) -> Result<(), ParamError> {
+    pub fn set_params(&mut self, params: GlottisParams) -> Result<(), ValueError> {
         params.validate()?;
         self.set_checked_params(params);
         Ok(())

@@ -5,7 +5,7 @@
 //! B = 0, L = 0.014 m, ρ = 1.15 kg/m³. The paper leaves kt and S_M out; see
 //! [`DEFAULT_KT`] and [`DEFAULT_SM_M2`] for the values chosen and their sources.
 
-use core::fmt;
+use crate::ValueError;
 
 /// Trans-glottal pressure coefficient kt of eq. (9), `Ps − Pr = kt·Pk2`.
 ///
@@ -170,14 +170,14 @@ impl GlottisParams {
 
     /// Sets one parameter after checking it against its physical range; on error the
     /// parameters are unchanged. Never allocates.
-    pub fn set(&mut self, id: ParamId, value: f64) -> Result<(), ParamError> {
+    pub fn set(&mut self, id: ParamId, value: f64) -> Result<(), ValueError> {
         id.spec().check(value)?;
         *self.slot(id) = value;
         Ok(())
     }
 
     /// Checks every parameter against its physical range.
-    pub fn validate(&self) -> Result<(), ParamError> {
+    pub fn validate(&self) -> Result<(), ValueError> {
         ParamId::ALL.iter().try_for_each(|&id| id.spec().check(self.get(id)))
     }
 }
@@ -231,20 +231,8 @@ pub struct ParamSpec {
 
 impl ParamSpec {
     /// `Ok` when `value` is finite and within `[min, max]`.
-    pub fn check(&self, value: f64) -> Result<(), ParamError> {
-        if !value.is_finite() {
-            return Err(ParamError::NotFinite { name: self.name });
-        }
-        if value < self.min || value > self.max {
-            return Err(ParamError::OutOfRange {
-                name: self.name,
-                unit: self.unit,
-                value,
-                min: self.min,
-                max: self.max,
-            });
-        }
-        Ok(())
+    pub fn check(&self, value: f64) -> Result<(), ValueError> {
+        ValueError::check_range(self.name, value, (self.min, self.max), self.unit).map(|_| ())
     }
 }
 
@@ -320,47 +308,6 @@ impl ParamId {
     }
 }
 
-/// A parameter value that the models cannot use. Carries no heap data, so it can be
-/// returned from the audio path.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum ParamError {
-    /// NaN or infinite.
-    NotFinite {
-        /// Short name of the parameter.
-        name: &'static str,
-    },
-    /// Outside the physical range.
-    OutOfRange {
-        /// Short name of the parameter.
-        name: &'static str,
-        /// Its unit.
-        unit: &'static str,
-        /// The rejected value.
-        value: f64,
-        /// Smallest accepted value.
-        min: f64,
-        /// Largest accepted value.
-        max: f64,
-    },
-}
-
-impl fmt::Display for ParamError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match *self {
-            Self::NotFinite { name } => write!(f, "parameter `{name}` must be a finite number"),
-            Self::OutOfRange { name, unit, value, min, max } => {
-                let sep = if unit.is_empty() { "" } else { " " };
-                write!(
-                    f,
-                    "parameter `{name}` = {value}{sep}{unit} is outside its range [{min}, {max}]{sep}{unit}"
-                )
-            }
-        }
-    }
-}
-
-impl std::error::Error for ParamError {}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -383,8 +330,8 @@ mod tests {
     #[test]
     fn set_rejects_bad_values_and_keeps_the_old_one() {
         let mut p = GlottisParams::default();
-        assert!(matches!(p.set(ParamId::K, f64::NAN), Err(ParamError::NotFinite { .. })));
-        assert!(matches!(p.set(ParamId::K, -1.0), Err(ParamError::OutOfRange { .. })));
+        assert!(matches!(p.set(ParamId::K, f64::NAN), Err(ValueError::NotFinite { .. })));
+        assert!(matches!(p.set(ParamId::K, -1.0), Err(ValueError::OutOfRange { .. })));
         assert_eq!(p.k_n_per_m, 80.0);
         p.set(ParamId::K, 100.0).unwrap();
         assert_eq!(p.get(ParamId::K), 100.0);

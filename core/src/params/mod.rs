@@ -1,6 +1,6 @@
 //! The parameter table: every setting of the instrument, described once.
 //!
-//! [`TABLE`] (made in [`table`] from the rows of `crate::param_rows`, one row per
+//! [`TABLE`] (made in `params::table` from the rows of `crate::param_rows`, one row per
 //! parameter) is the single source of truth for each parameter's patch field, stable id,
 //! display name, preset and command-line key, unit, range, default, scale, smoothing,
 //! whether it may be modulated per note, and the version that added it. The [`Patch`]
@@ -16,6 +16,8 @@
 mod table;
 
 pub use table::{Param, TABLE};
+
+pub use crate::value_error::ValueError;
 
 use core::fmt::{self, Write as _};
 
@@ -167,71 +169,10 @@ impl fmt::Debug for ParamInfo {
     }
 }
 
-/// A value a parameter cannot take. Carries no heap data, so it can be made anywhere.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum ValueError {
-    /// NaN or infinite.
-    NotFinite {
-        /// The parameter's key.
-        key: &'static str,
-    },
-    /// Outside the range.
-    OutOfRange {
-        /// The parameter's key.
-        key: &'static str,
-        /// The rejected value.
-        value: f64,
-        /// Smallest value.
-        min: f64,
-        /// Largest value.
-        max: f64,
-        /// Unit.
-        unit: &'static str,
-    },
-    /// Not a whole number where one is needed.
-    NotWhole {
-        /// The parameter's key.
-        key: &'static str,
-        /// The rejected value.
-        value: f64,
-    },
-}
-
-impl fmt::Display for ValueError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match *self {
-            Self::NotFinite { key } => write!(f, "parameter `{key}` must be a finite number"),
-            Self::OutOfRange { key, value, min, max, unit } => {
-                let sep = if unit.is_empty() { "" } else { " " };
-                write!(
-                    f,
-                    "parameter `{key}` = {value}{sep}{unit} is outside its range [{min}, {max}]{sep}{unit}"
-                )
-            }
-            Self::NotWhole { key, value } => {
-                write!(f, "parameter `{key}` = {value} is not a whole number")
-            }
-        }
-    }
-}
-
-impl std::error::Error for ValueError {}
-
 impl ParamInfo {
     /// `Ok(value)` if this parameter can take it.
     pub fn check(&self, value: f64) -> Result<f64, ValueError> {
-        if !value.is_finite() {
-            return Err(ValueError::NotFinite { key: self.key });
-        }
-        if !(self.min..=self.max).contains(&value) {
-            return Err(ValueError::OutOfRange {
-                key: self.key,
-                value,
-                min: self.min,
-                max: self.max,
-                unit: self.unit,
-            });
-        }
+        let value = ValueError::check_range(self.key, value, (self.min, self.max), self.unit)?;
         if !matches!(self.kind, Kind::Float { .. }) && value.fract() != 0.0 {
             return Err(ValueError::NotWhole { key: self.key, value });
         }

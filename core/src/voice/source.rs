@@ -597,9 +597,10 @@ impl VoiceSource {
     }
 
     /// The same for the flow at the source's own rate ([`Steps::flows`]), as a tract that
-    /// runs at that rate takes it ([`Tract::tick_at_input_rate`](crate::tract::Tract::
-    /// tick_at_input_rate): the last of a sample's steps at the sample's instant), output
-    /// samples: `1/os − 1`, −0.5 at 2×. The flow is early: the steps of sample n reach
+    /// runs at that rate takes it
+    /// ([`Tract::tick_at_input_rate`](crate::tract::Tract::tick_at_input_rate): the last
+    /// of a sample's steps at the sample's instant), output samples: `1/os − 1`, −0.5 at
+    /// 2×. The flow is early: the steps of sample n reach
     /// `(n + 1)/fs`, and only the polyBLAMP's one step is held back.
     pub fn own_rate_delay_samples(&self) -> f64 {
         own_rate_delay_samples_at(self.oversampling())
@@ -672,7 +673,7 @@ impl VoiceSource {
     }
 
     /// Replaces the fold's parameters (Ps is carried by the control). Never allocates.
-    pub fn set_params(&mut self, params: GlottisParams) -> Result<(), crate::glottis::ParamError> {
+    pub fn set_params(&mut self, params: GlottisParams) -> Result<(), crate::ValueError> {
         params.validate()?;
         self.set_checked_params(params);
         Ok(())
