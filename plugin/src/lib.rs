@@ -135,7 +135,8 @@ fn handle_event(
 ///
 /// nice-plug 0.4.2's VST3 wrapper swaps two of the VST3 note expressions: it passes
 /// `kExpressionTypeID` (4) on as brightness and `kBrightnessTypeID` (5) as expression.
-/// Under `api` VST3 they are swapped back.
+/// Under `api` VST3 they are swapped back (`tests/vst3-host` sends both through a VST3
+/// host and holds the two together).
 fn note_expression(
     event: &PluginNoteEvent<Fulcrum>,
     api: PluginApi,
