@@ -524,6 +524,23 @@ fn steady_880(patch: Patch) -> Vec<f64> {
     render(&mut e, 32_768.0 / fs)
 }
 
+/// The vowel tables are read only, so every voice's tracts share one (not 64 copies),
+/// whichever kind sounds.
+#[test]
+fn every_voice_sings_from_one_shared_vowel_table() {
+    let mut e = engine(Patch { voices: MAX_VOICES, ..Patch::default() }, 48_000.0);
+    assert_eq!(e.voices().len(), MAX_VOICES);
+    let first = e.voices()[0].tract().vowels().clone();
+    for kind in [TractKind::Tube, TractKind::Formant] {
+        let p = Patch { tract: kind, ..*e.patch() };
+        e.set_patch(&p);
+        assert!(
+            e.voices().iter().all(|v| v.tract().vowels().is_shared_with(&first)),
+            "{kind}: a voice holds a table of its own"
+        );
+    }
+}
+
 #[test]
 fn aliasing_of_an_880_hz_aa_at_44_1_khz() {
     let fs = 44_100.0;

@@ -55,6 +55,7 @@ mod formant;
 mod radiation;
 mod ramp;
 mod tube;
+mod vowels;
 
 pub(crate) use tube::TubeView;
 
@@ -70,9 +71,10 @@ pub use tube::{
     DEFAULT_TRACT_LENGTH_CM, MAX_MOVE_SECTIONS, MAX_SHAPE_SECTIONS, MIN_INTERNAL_RATE_HZ,
     TRACT_LENGTH_RANGE_CM, Tube, TubeParams,
 };
+pub use vowels::Vowels;
 
 use crate::voice_type::VoiceType;
-use crate::vowel::{AreaFunction, DataError, FormantTarget, TunedShapes, Vowel, VowelData};
+use crate::vowel::{AreaFunction, DataError, FormantTarget, Vowel};
 use core::fmt;
 use radiation::Differentiator;
 
@@ -250,62 +252,13 @@ impl TractParams {
     }
 }
 
-/// Every vowel's shape and formants for one voice and shape set, built once per tract so
-/// that a morph only looks them up.
-#[derive(Clone, Debug)]
-struct VowelTable {
-    shapes: Vec<AreaFunction>,
-    formants: [FormantTarget; 10],
-}
-
-impl VowelTable {
-    /// Allocates the shapes.
-    fn new(voice: VoiceType, set: ShapeSet) -> Result<Self, TractError> {
-        let data = VowelData::builtin()?;
-        let mut table = Self {
-            shapes: Vowel::ALL.map(|v| data.area_function(v).clone()).to_vec(),
-            formants: Vowel::ALL.map(|v| *data.formants(v)),
-        };
-        table.set(voice, set)?;
-        Ok(table)
-    }
-
-    /// Fills the table for `voice` and `set` in place: every shape has the MRI shapes'
-    /// sections (44, as the tuned ones), so nothing allocates.
-    fn set(&mut self, voice: VoiceType, set: ShapeSet) -> Result<(), TractError> {
-        let data = VowelData::builtin()?;
-        let tuned = TunedShapes::builtin()?;
-        for v in Vowel::ALL {
-            let shape = &mut self.shapes[v.index()];
-            match set {
-                ShapeSet::Mri => {
-                    let mri = data.area_function(v);
-                    shape.areas_m2.clear();
-                    shape.areas_m2.extend_from_slice(&mri.areas_m2);
-                    shape.source = mri.source;
-                    shape.section_length_m = mri.section_length_m;
-                }
-                ShapeSet::Tuned => {
-                    voice.tuned_shape_into(tuned, v, &mut shape.areas_m2);
-                    let (a, _, _) = voice.between();
-                    shape.source = tuned.area_function(a, v).source;
-                    shape.section_length_m =
-                        voice.tract_length_cm() / 100.0 / shape.areas_m2.len() as f64;
-                }
-            }
-            self.formants[v.index()] = voice.formants(data, v);
-        }
-        Ok(())
-    }
-}
-
 /// One of the tracts, set to a vowel or a morph between two, with the vowels of its
 /// voice ([`TractParams::voice`], [`TractParams::shapes`]). [`tick`](Self::tick) and every
 /// setter but [`set_sample_rate`](Self::set_sample_rate) never allocate, lock or panic.
 #[derive(Clone, Debug)]
 pub struct Tract {
     inner: Inner,
-    vowels: VowelTable,
+    vowels: Vowels,
 }
 
 #[derive(Clone, Debug)]
@@ -360,15 +313,15 @@ impl Tract {
         vowel: Vowel,
         params: &TractParams,
     ) -> Result<Self, TractError> {
-        let vowels = VowelTable::new(params.voice, params.shapes)?;
+        let vowels = Vowels::of(params.voice, params.shapes)?;
         let inner = match kind {
             TractKind::Tube => {
-                Inner::Tube(Tube::new(fs_hz, params.tube, &vowels.shapes[vowel.index()])?)
+                Inner::Tube(Tube::new(fs_hz, params.tube, vowels.area_function(vowel))?)
             }
             TractKind::Formant => Inner::Formant(FormantFilter::new(
                 fs_hz,
                 params.formant,
-                &vowels.formants[vowel.index()],
+                vowels.formant_target(vowel),
             )?),
             TractKind::None => Inner::None(Bypass::new(fs_hz, params.radiation)?),
         };
@@ -377,27 +330,31 @@ impl Tract {
 
     /// The area function the tube sings for `vowel`.
     pub fn area_function(&self, vowel: Vowel) -> &AreaFunction {
-        &self.vowels.shapes[vowel.index()]
+        self.vowels.area_function(vowel)
     }
 
     /// The formants the formant filter sings for `vowel`.
     pub fn formant_target(&self, vowel: Vowel) -> &FormantTarget {
-        &self.vowels.formants[vowel.index()]
+        self.vowels.formant_target(vowel)
     }
 
-    /// Sings the vowels of `voice` with the tube's `shapes` from the next
+    /// Sings `vowels` (another voice's, or another shape set's) from the next
     /// [`set_morph`](Self::set_morph) or [`set_vowel`](Self::set_vowel) on (the shape or
     /// formants sounding stay until then, and glide there), and glides the formant
-    /// filter's F4 and F5 to the voice's ([`VoiceType::higher_formants_hz`]). Does not
-    /// allocate; the tube's length is not changed (see
-    /// [`set_tract_length_cm`](Self::set_tract_length_cm) and
+    /// filter's F4 and F5 to their voice's ([`VoiceType::higher_formants_hz`]). Does not
+    /// allocate (make `vowels` with [`Vowels::of`] beforehand; the table left is freed if
+    /// no other tract holds it); the tube's length is not changed (see [`set_tract_length_cm`](Self::set_tract_length_cm) and
     /// [`VoiceType::tract_length_cm`]).
-    pub fn set_voice(&mut self, voice: VoiceType, shapes: ShapeSet) {
-        // The tables parsed when the tract was built, so this cannot fail here.
-        let _ = self.vowels.set(voice, shapes);
+    pub fn set_vowels(&mut self, vowels: Vowels) {
         if let Inner::Formant(f) = &mut self.inner {
-            f.set_higher_formants_hz(voice.higher_formants_hz());
+            f.set_higher_formants_hz(vowels.voice().higher_formants_hz());
         }
+        self.vowels = vowels;
+    }
+
+    /// The vowels this tract sings, shared with every tract of the same voice and shapes.
+    pub fn vowels(&self) -> &Vowels {
+        &self.vowels
     }
 
     /// The tube, if this is one.
@@ -429,10 +386,10 @@ impl Tract {
         match &mut self.inner {
             Inner::Tube(t) => {
                 // Built-in area functions have 44 sections: always accepted.
-                let _ = t.set_morph(&table.shapes[a.index()], &table.shapes[b.index()], x);
+                let _ = t.set_morph(table.area_function(a), table.area_function(b), x);
             }
             Inner::Formant(f) => {
-                f.set_morph(&table.formants[a.index()], &table.formants[b.index()], x);
+                f.set_morph(table.formant_target(a), table.formant_target(b), x);
             }
             Inner::None(_) => {}
         }
