@@ -343,7 +343,8 @@ impl Tract {
     /// formants sounding stay until then, and glide there), and glides the formant
     /// filter's F4 and F5 to their voice's ([`VoiceType::higher_formants_hz`]). Does not
     /// allocate (make `vowels` with [`Vowels::of`] beforehand; the table left is freed if
-    /// no other tract holds it); the tube's length is not changed (see [`set_tract_length_cm`](Self::set_tract_length_cm) and
+    /// no other tract holds it); the tube's length is not changed (see
+    /// [`set_tract_length_cm`](Self::set_tract_length_cm) and
     /// [`VoiceType::tract_length_cm`]).
     pub fn set_vowels(&mut self, vowels: Vowels) {
         if let Inner::Formant(f) = &mut self.inner {
