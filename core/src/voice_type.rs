@@ -12,11 +12,13 @@ use crate::vowel::{FormantTarget, Speaker, TunedShapes, Vowel, VowelData};
 use core::fmt;
 
 /// Tract length of each voice's tuned shapes, cm, by [`Speaker::index`]. The man's is
-/// the instrument's default ([`DEFAULT_TRACT_LENGTH_CM`](crate::tract::DEFAULT_TRACT_LENGTH_CM)); the woman's and the child's are
-/// the man's scaled by the mean ratio of their formants to the men's over all thirty
-/// formants of Peterson & Barney's table (0.862 and 0.742: 14.7 and 12.6 cm), the length
-/// of a tract that gave their formants by uniform scaling alone (Fant 1966, "A note on
-/// vocal tract size factors and non-uniform F-pattern scalings", STL-QPSR 7(4):22–30).
+/// the instrument's default
+/// ([`DEFAULT_TRACT_LENGTH_CM`](crate::tract::DEFAULT_TRACT_LENGTH_CM)); the woman's and
+/// the child's are the man's scaled by the mean ratio of their formants to the men's
+/// over all thirty formants of Peterson & Barney's table (0.862 and 0.742: 14.7 and
+/// 12.6 cm), the length of a tract that gave their formants by uniform scaling alone
+/// (Fant 1966, "A note on vocal tract size factors and non-uniform F-pattern scalings",
+/// STL-QPSR 7(4):22–30).
 /// The formants of real women and children do not scale uniformly (Fant 1966; the
 /// pharynx grows more than the mouth at puberty in males, Fitch & Giedd 1999, JASA
 /// 106(3):1511–1522): what is left, the tuner puts into the shapes.

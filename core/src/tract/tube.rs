@@ -549,7 +549,8 @@ impl Tube {
     }
 
     /// The multiple of the host rate the tube runs at:
-    /// [`tick_at_internal_rate`](Self::tick_at_internal_rate) takes this many flow samples per host sample.
+    /// [`tick_at_internal_rate`](Self::tick_at_internal_rate) takes this many flow samples
+    /// per host sample.
     pub const fn internal_factor(&self) -> usize {
         self.factor
     }

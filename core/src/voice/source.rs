@@ -600,8 +600,8 @@ impl VoiceSource {
     /// runs at that rate takes it
     /// ([`Tract::tick_at_input_rate`](crate::tract::Tract::tick_at_input_rate): the last
     /// of a sample's steps at the sample's instant), output samples: `1/os − 1`, −0.5 at
-    /// 2×. The flow is early: the steps of sample n reach
-    /// `(n + 1)/fs`, and only the polyBLAMP's one step is held back.
+    /// 2×. The flow is early: the steps of sample n reach `(n + 1)/fs`, and only the
+    /// polyBLAMP's one step is held back.
     pub fn own_rate_delay_samples(&self) -> f64 {
         own_rate_delay_samples_at(self.oversampling())
     }
@@ -834,13 +834,10 @@ impl VoiceSource {
         }
     }
 
-    /// One oversampled step of the sample `steps` was begun for; nothing once its steps
-    /// are done.
+    /// One oversampled step of the sample `steps` was begun for, while some are left
+    /// ([`take_steps`](Self::take_steps) checks).
     #[inline]
     fn substep(&mut self, steps: &mut Steps) {
-        if steps.left == 0 {
-            return;
-        }
         steps.left -= 1;
         let (h_s, os) = (steps.h_s, steps.os);
         // The air first makes up for the tissue's own damping B/M (as it is now, so that a
