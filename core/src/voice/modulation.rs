@@ -4,17 +4,25 @@
 //! None of them moves fast enough to need a value of its own on every sample: the vibrato
 //! is 5–7 Hz (Sundberg 1987), the bend and the wheel glide over 10 ms, and the jitter and
 //! shimmer draws are smoothed over 10 ms. So the voice evaluates them once per
-//! [`PERIOD`] of its own samples, at the period's end, and each sample reads the straight
-//! line from the previous period's end to this one's: two multiply-adds in place of a
-//! sine, two exponentials and the draws' smoothing on every sample. The periods count
-//! the voice's own samples, so the output does not depend on how a host splits its
-//! blocks.
+//! [`PERIOD`] of its own samples, at the period's end, and the samples between follow the
+//! straight line from the previous period's end to this one's (the pitch its mean, see
+//! below): a multiply-add or less in place of a sine, two exponentials and the draws'
+//! smoothing on every sample. The periods count the voice's own samples, so the output
+//! does not depend on how a host splits its blocks.
 //!
 //! The straight line stands for the curve to within its curvature over one period: at
 //! 48 kHz the ±30-cent vibrato at 5.5 Hz departs from its sine by at most
 //! 30·(2π·5.5·32/48000)²/8 ≈ 0.002 cents. A period reads the controls of its first
 //! sample for its end, so a control reaches the pitch up to one period (0.67 ms at 48 kHz)
 //! later than it did per sample; the controls themselves glide over 10 ms.
+//!
+//! The pressure's factor follows the line sample by sample. The pitch's is held at the
+//! line's mean for the whole period: the phase it adds over the period is the line's
+//! integral all the same, so the vibrato keeps the sine's phase to 1e−5 of a cycle,
+//! and a sample departs from the sine by at most half a period's change (0.35 cents at
+//! the vibrato's steepest). The fold's time step follows the pitch, so a step that holds
+//! still for a period lets the seesaw's one-map RK4 step (`glottis::linear`) be built
+//! once per period instead of on every sample.
 
 use crate::dsp::{Noise, OnePole, fastmath};
 
@@ -60,6 +68,9 @@ pub struct Modulation {
     /// The factor on the pitch and on the pressure at the start and end of the period.
     pitch: (f64, f64),
     pressure: (f64, f64),
+    /// The pitch factor of every sample of the period: the mean of the straight line
+    /// between its ends.
+    pitch_held: f64,
     since_note_on_s: f64,
     /// Vibrato phase, turns.
     vibrato_phase: f64,
@@ -82,6 +93,7 @@ impl Modulation {
             fresh: true,
             pitch: (1.0, 1.0),
             pressure: (1.0, 1.0),
+            pitch_held: 1.0,
             since_note_on_s: 0.0,
             vibrato_phase: 0.0,
             cycle_phase: 0.0,
@@ -120,8 +132,8 @@ impl Modulation {
         }
         self.left -= 1;
         let w = (PERIOD - self.left) as f64 * (1.0 / PERIOD as f64);
-        let lerp = |(a, b): (f64, f64)| a + (b - a) * w;
-        (lerp(self.pitch), lerp(self.pressure))
+        let (a, b) = self.pressure;
+        (self.pitch_held, a + (b - a) * w)
     }
 
     /// Moves the modulators one period on and sets the period's ramps.
@@ -147,6 +159,7 @@ impl Modulation {
         self.shimmer.next(self.shimmer_target);
         let end = self.factors(inputs);
         self.pitch = (start.0, end.0);
+        self.pitch_held = 0.5 * (start.0 + end.0);
         self.pressure = (start.1, end.1);
         self.left = PERIOD;
     }
@@ -187,23 +200,51 @@ mod tests {
     }
 
     #[test]
-    fn the_ramped_vibrato_follows_the_sine_sample_by_sample() {
+    fn the_held_vibrato_keeps_the_phase_of_the_sine() {
         let fs = 48_000.0;
+        let (depth, rate) = (30.0, 5.5);
+        let exact = |t: f64| (depth * (core::f64::consts::TAU * rate * t).sin() / 1200.0).exp2();
         let mut m = Modulation::new(fs);
         let mut noise = Noise::new(1);
         m.start_note();
-        let mut worst: f64 = 0.0;
-        for n in 1..=48_000 {
-            let (pitch, pressure) = m.next(inputs, &mut noise);
-            assert_eq!(pressure, 1.0);
-            // The first period ramps from the note's start to its end, so sample n is
-            // n samples into the vibrato.
-            let want = 30.0 * (core::f64::consts::TAU * 5.5 * n as f64 / fs).sin();
-            worst = worst.max((1200.0 * pitch.log2() - want).abs());
+        // The phase the pitch factor adds up to, in periods of the unmodulated note, against
+        // the integral of the exact factor (Simpson's rule, 64 panels per period) at the
+        // end of each period.
+        let (mut held_sum, mut exact_sum) = (0.0, 0.0);
+        let (mut worst_phase, mut worst_cents): (f64, f64) = (0.0, 0.0);
+        let base_hz = 220.0;
+        for period in 0..1500 {
+            let t0 = (period * PERIOD) as f64 / fs;
+            let mut first = None;
+            for n in 1..=PERIOD {
+                let (pitch, pressure) = m.next(inputs, &mut noise);
+                assert_eq!(pressure, 1.0);
+                // Held through the period.
+                assert_eq!(*first.get_or_insert(pitch), pitch);
+                held_sum += pitch / fs;
+                let t = t0 + n as f64 / fs;
+                worst_cents =
+                    worst_cents.max((1200.0 * pitch.log2() - 1200.0 * exact(t).log2()).abs());
+            }
+            let span = PERIOD as f64 / fs;
+            let panels = 64;
+            let dt = span / panels as f64;
+            exact_sum += (0..panels)
+                .map(|i| {
+                    let a = t0 + i as f64 * dt;
+                    (exact(a) + 4.0 * exact(a + 0.5 * dt) + exact(a + dt)) * dt / 6.0
+                })
+                .sum::<f64>();
+            worst_phase = worst_phase.max(((held_sum - exact_sum) * base_hz).abs());
         }
-        // The chord's sag below the sine over one period: 30·(2π·5.5·32/48000)²/8 cents.
-        let sag = 30.0 * (core::f64::consts::TAU * 5.5 * PERIOD as f64 / fs).powi(2) / 8.0;
-        assert!(worst < 1.05 * sag, "{worst} cents against {sag}");
+        // The mean of each period's chord is the integral of the chord, which stands below
+        // the sine's by two thirds of its sag (30·(2π·5.5·32/48000)²/8 cents): the phase
+        // stays within 1e−5 of a cycle (9.8e−6 measured). A factor held at the period's
+        // start instead of its mean lags half a period and misses by 1.3e−3 cycles.
+        assert!(worst_phase < 1e-4, "{worst_phase} cycles");
+        // A sample stands at most half a period's change of the sine from it.
+        let half_step = depth * core::f64::consts::TAU * rate * (PERIOD as f64 / fs) / 2.0;
+        assert!(worst_cents < 1.01 * half_step, "{worst_cents} cents against {half_step}");
     }
 
     #[test]
