@@ -14,14 +14,19 @@
 //!    peer's one voice timed in the same run.
 //! 4. **The peer in the same run**: one Fulcrum voice and the `pink-trombone` crate
 //!    rendering the same second of audio, best of several runs.
+//! 5. **Polyphony against the same notes alone**: the 64 voices of the sweep's last row
+//!    against each of their 64 notes played alone, per voice-sample. A voice costs more
+//!    the higher its note (more of its steps meet a switch of the fold), so the sweep's
+//!    rows, whose chords climb from C2, mix what polyphony costs with what pitch costs;
+//!    this part tells the two apart.
 //!
 //! `cargo bench -p fulcrum-core --bench blocks [-- NAME]` (NAME: `worst_block`, `denormals`,
-//! `automation`, `voice_sweep` or `peer`, to run one part). With `--quick` (or when run by
+//! `automation`, `voice_sweep`, `peer` or `alone`, to run one part). With `--quick` (or when run by
 //! `cargo test --benches`, which passes no `--bench`) every run is short: a smoke test.
 
 mod common;
 
-use common::{FS_HZ, chord, patch, pink_trombone, sounding_engine};
+use common::{FS_HZ, chord, patch, pink_trombone, sounding_engine, sounding_engine_of};
 use fulcrum_core::engine::{Engine, Event};
 use std::hint::black_box;
 use std::time::Instant;
@@ -60,6 +65,9 @@ fn main() {
     }
     if runs("peer") {
         peer(scale);
+    }
+    if runs("alone") {
+        alone(scale);
     }
 }
 
@@ -270,6 +278,61 @@ fn voice_sweep(scale: f64) -> Vec<(usize, f64)> {
         rows.push((n, median));
     }
     rows
+}
+
+/// ns per voice-sample of `e` over `blocks` 128-sample blocks, the median of `runs` runs.
+fn ns_per_voice_sample(e: &mut Engine, blocks: usize, runs: usize) -> f64 {
+    let mut buf = [0.0f32; 128];
+    let voices = e.active_voices().max(1);
+    let mut times: Vec<f64> = (0..runs)
+        .map(|_| {
+            let t = Instant::now();
+            for _ in 0..blocks {
+                e.process(&mut buf);
+            }
+            black_box(&buf);
+            t.elapsed().as_secs_f64() * 1e9 / (blocks * buf.len() * voices) as f64
+        })
+        .collect();
+    median(&mut times)
+}
+
+/// The 64 voices of the sweep's last row against the mean of their notes, each alone. The
+/// machine's speed drifts, so the notes alone are timed in eight groups of eight, with the
+/// chord timed before each group and after the last: the chord's figure is the median of
+/// those nine, each note's the median of its own runs.
+fn alone(scale: f64) {
+    const VOICES: usize = 64;
+    const GROUP: usize = 8;
+    let keys = chord(VOICES);
+    let blocks = ((0.1 * FS_HZ * scale) as usize / 128).max(2);
+    let mut together = sounding_engine(VOICES);
+    let mut chord_runs = Vec::new();
+    let mut alone = Vec::new();
+    for group in keys.chunks(GROUP) {
+        chord_runs.push(ns_per_voice_sample(&mut together, blocks, 3));
+        for &key in group {
+            alone.push((key, ns_per_voice_sample(&mut sounding_engine_of(&[key]), blocks, 3)));
+        }
+    }
+    chord_runs.push(ns_per_voice_sample(&mut together, blocks, 3));
+    let chord_ns = median(&mut chord_runs);
+    let mean_alone = alone.iter().map(|(_, ns)| ns).sum::<f64>() / alone.len() as f64;
+    let (low, high) = (
+        alone.iter().min_by_key(|(k, _)| *k).copied().unwrap_or_default(),
+        alone.iter().max_by_key(|(k, _)| *k).copied().unwrap_or_default(),
+    );
+    println!(
+        "alone: {VOICES} voices {chord_ns:.1} ns per voice-sample (median of {} runs); the same \
+         notes each alone {mean_alone:.1} on average (key {} {:.1}, key {} {:.1}); together over \
+         alone {:.3}",
+        chord_runs.len(),
+        low.0,
+        low.1,
+        high.0,
+        high.1,
+        chord_ns / mean_alone
+    );
 }
 
 fn peer(scale: f64) {

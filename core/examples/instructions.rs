@@ -1,10 +1,11 @@
 //! One voice for an instruction count: `valgrind --tool=callgrind` of
-//! `target/release/examples/instructions MODE SECONDS` (MODE `still`; `automated`: the
-//! stiffness K moved on every 128-sample block, as a host's automation moves it; or
+//! `target/release/examples/instructions MODE SECONDS [KEYS]` (MODE `still`; `automated`:
+//! the stiffness K moved on every 128-sample block, as a host's automation moves it; or
 //! `tract`: the vowel morph and the tract length moved on every block, as in `blocks --
-//! automation`). The
-//! difference between two lengths, divided by the samples between them, is the cost per
-//! output sample without the set-up (BENCHMARKS.md).
+//! automation`). KEYS, comma-separated MIDI keys, plays a voice for each (default 57, A3).
+//! The difference between two lengths, divided by the samples between them (and by the
+//! voices), is the cost per output sample (per voice-sample) without the set-up
+//! (BENCHMARKS.md).
 
 use fulcrum_core::engine::{Engine, Event};
 use fulcrum_core::voice::Patch;
@@ -25,8 +26,24 @@ fn main() {
             std::process::exit(2);
         }
     };
-    let mut e = Engine::new(Patch { voices: 1, ..Patch::default() }, FS_HZ).expect("builds");
-    e.handle(Event::NoteOn { key: 57, velocity: 0.8 });
+    let keys: Vec<u8> = match args.next() {
+        None => vec![57],
+        Some(list) => list
+            .split(',')
+            .map(|k| k.trim().parse().ok().filter(|k| *k <= 127))
+            .collect::<Option<_>>()
+            .unwrap_or_else(|| {
+                eprintln!(
+                    "instructions: KEYS is MIDI keys 0-127 separated by commas, not `{list}`"
+                );
+                std::process::exit(2);
+            }),
+    };
+    let voices = keys.len().clamp(1, fulcrum_core::voice::MAX_VOICES);
+    let mut e = Engine::new(Patch { voices, ..Patch::default() }, FS_HZ).expect("builds");
+    for &key in &keys {
+        e.handle(Event::NoteOn { key, velocity: 0.8 });
+    }
     let mut buf = [0.0f32; BLOCK];
     let mut sum = 0.0f64;
     for b in 0..(seconds * FS_HZ) as usize / BLOCK {

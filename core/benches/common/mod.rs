@@ -20,8 +20,14 @@ pub fn chord(n: usize) -> Vec<u8> {
 
 /// An engine at 48 kHz with `n` notes held, past their attack (0.2 s rendered).
 pub fn sounding_engine(n: usize) -> Engine {
-    let mut e = Engine::new(patch(n.max(1)), FS_HZ).expect("default patch builds");
-    for key in chord(n) {
+    sounding_engine_of(&chord(n))
+}
+
+/// An engine at 48 kHz with a voice for each of `keys`, each held, past their attack
+/// (0.2 s rendered).
+pub fn sounding_engine_of(keys: &[u8]) -> Engine {
+    let mut e = Engine::new(patch(keys.len().max(1)), FS_HZ).expect("default patch builds");
+    for &key in keys {
         e.handle(Event::NoteOn { key, velocity: 0.8 });
     }
     let mut buf = vec![0.0f32; 128];
