@@ -1,4 +1,4 @@
-//! One voice for an instruction count: `valgrind --tool=callgrind` of
+//! A voice (or a chord) for an instruction count: `valgrind --tool=callgrind` of
 //! `target/release/examples/instructions MODE SECONDS [KEYS]` (MODE `still`; `automated`:
 //! the stiffness K moved on every 128-sample block, as a host's automation moves it; or
 //! `tract`: the vowel morph and the tract length moved on every block, as in `blocks --
@@ -8,7 +8,7 @@
 //! (BENCHMARKS.md).
 
 use fulcrum_core::engine::{Engine, Event};
-use fulcrum_core::voice::Patch;
+use fulcrum_core::voice::{MAX_VOICES, Patch};
 
 const FS_HZ: f64 = 48_000.0;
 const BLOCK: usize = 128;
@@ -31,15 +31,17 @@ fn main() {
         Some(list) => list
             .split(',')
             .map(|k| k.trim().parse().ok().filter(|k| *k <= 127))
-            .collect::<Option<_>>()
+            .collect::<Option<Vec<u8>>>()
+            .filter(|keys| keys.len() <= MAX_VOICES)
             .unwrap_or_else(|| {
                 eprintln!(
-                    "instructions: KEYS is MIDI keys 0-127 separated by commas, not `{list}`"
+                    "instructions: KEYS is up to {MAX_VOICES} MIDI keys 0-127 separated by \
+                     commas, not `{list}`"
                 );
                 std::process::exit(2);
             }),
     };
-    let voices = keys.len().clamp(1, fulcrum_core::voice::MAX_VOICES);
+    let voices = keys.len();
     let mut e = Engine::new(Patch { voices, ..Patch::default() }, FS_HZ).expect("builds");
     for &key in &keys {
         e.handle(Event::NoteOn { key, velocity: 0.8 });
