@@ -246,8 +246,11 @@ fn automation(scale: f64) {
 }
 
 /// Median ns per voice-sample for 1 to 64 voices in 128-sample blocks.
+/// Samples per block of the voice sweep and of [`alone`].
+const SWEEP_BLOCK: usize = 128;
+
 fn voice_sweep(scale: f64) -> Vec<(usize, f64)> {
-    const BLOCK: usize = 128;
+    const BLOCK: usize = SWEEP_BLOCK;
     let mut rows = Vec::new();
     println!("voices, ns per voice-sample (median of 9 runs), ns per output sample");
     // The first row's runs are a few milliseconds each: a core that has been idle would
@@ -263,26 +266,17 @@ fn voice_sweep(scale: f64) -> Vec<(usize, f64)> {
         let mut e = sounding_engine(n);
         assert_eq!(e.active_voices(), chord(n).len());
         let blocks = ((0.25 * FS_HZ * scale) as usize / BLOCK).max(2);
-        let mut runs: Vec<f64> = (0..9)
-            .map(|_| {
-                let t = Instant::now();
-                for _ in 0..blocks {
-                    e.process(&mut buf);
-                }
-                black_box(&buf);
-                t.elapsed().as_secs_f64() * 1e9 / (blocks * BLOCK * n) as f64
-            })
-            .collect();
-        let median = median(&mut runs);
+        let median = ns_per_voice_sample(&mut e, blocks, 9);
         println!("{n:>3}, {median:8.1}, {:8.1}", median * n as f64);
         rows.push((n, median));
     }
     rows
 }
 
-/// ns per voice-sample of `e` over `blocks` 128-sample blocks, the median of `runs` runs.
+/// ns per voice-sample of `e` over `blocks` 128-sample blocks (the sweep's), the median of
+/// `runs` runs.
 fn ns_per_voice_sample(e: &mut Engine, blocks: usize, runs: usize) -> f64 {
-    let mut buf = [0.0f32; 128];
+    let mut buf = [0.0f32; SWEEP_BLOCK];
     let voices = e.active_voices().max(1);
     let mut times: Vec<f64> = (0..runs)
         .map(|_| {
@@ -305,7 +299,7 @@ fn alone(scale: f64) {
     const VOICES: usize = 64;
     const GROUP: usize = 8;
     let keys = chord(VOICES);
-    let blocks = ((0.1 * FS_HZ * scale) as usize / 128).max(2);
+    let blocks = ((0.1 * FS_HZ * scale) as usize / SWEEP_BLOCK).max(2);
     let mut together = sounding_engine(VOICES);
     let mut chord_runs = Vec::new();
     let mut alone = Vec::new();
