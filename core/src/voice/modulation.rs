@@ -65,11 +65,12 @@ pub struct Modulation {
     /// The next period starts from the modulations as they stand (a note starting from
     /// rest), not from the end of the last one.
     fresh: bool,
-    /// The factor on the pitch and on the pressure at the start and end of the period.
-    pitch: (f64, f64),
+    /// The factor on the pressure at the start and end of the period.
     pressure: (f64, f64),
+    /// The factor on the pitch at the end of the period, where the next one starts.
+    pitch_end: f64,
     /// The pitch factor of every sample of the period: the mean of the straight line
-    /// between its ends.
+    /// from the period's start to its end.
     pitch_held: f64,
     since_note_on_s: f64,
     /// Vibrato phase, turns.
@@ -91,8 +92,8 @@ impl Modulation {
             period_s: PERIOD as f64 / fs_hz,
             left: 0,
             fresh: true,
-            pitch: (1.0, 1.0),
             pressure: (1.0, 1.0),
+            pitch_end: 1.0,
             pitch_held: 1.0,
             since_note_on_s: 0.0,
             vibrato_phase: 0.0,
@@ -142,7 +143,7 @@ impl Modulation {
             self.fresh = false;
             self.factors(inputs)
         } else {
-            (self.pitch.1, self.pressure.1)
+            (self.pitch_end, self.pressure.1)
         };
         let span_s = self.period_s;
         self.since_note_on_s += span_s;
@@ -158,7 +159,7 @@ impl Modulation {
         self.jitter.next(self.jitter_target);
         self.shimmer.next(self.shimmer_target);
         let end = self.factors(inputs);
-        self.pitch = (start.0, end.0);
+        self.pitch_end = end.0;
         self.pitch_held = 0.5 * (start.0 + end.0);
         self.pressure = (start.1, end.1);
         self.left = PERIOD;
