@@ -405,6 +405,17 @@ impl Glottis {
         }
     }
 
+    /// Advances by one forward-Euler step of `h_s` from the acceleration at the current
+    /// state, `a_m_per_s2`: how a split step crosses a switch of the acceleration (see
+    /// [`switches`](Self::switches)) over a sliver of the step so short that its
+    /// first-order error is below the RK4 parts' on either side, which then each see only
+    /// one side of the switch.
+    #[inline]
+    pub(crate) fn euler_sliver(&mut self, h_s: f64, a_m_per_s2: f64) {
+        self.x1_m += h_s * (self.v_m_per_s + 0.5 * h_s * a_m_per_s2);
+        self.v_m_per_s += h_s * a_m_per_s2;
+    }
+
     /// Ẍ1 at the current state, m/s² (eq. 1).
     #[inline(always)]
     pub fn acceleration_now(&self) -> f64 {
