@@ -245,18 +245,17 @@ fn automation(scale: f64) {
     );
 }
 
-/// Median ns per voice-sample for 1 to 64 voices in 128-sample blocks.
 /// Samples per block of the voice sweep and of [`alone`].
 const SWEEP_BLOCK: usize = 128;
 
+/// Median ns per voice-sample for 1 to 64 voices in 128-sample blocks.
 fn voice_sweep(scale: f64) -> Vec<(usize, f64)> {
-    const BLOCK: usize = SWEEP_BLOCK;
     let mut rows = Vec::new();
     println!("voices, ns per voice-sample (median of 9 runs), ns per output sample");
     // The first row's runs are a few milliseconds each: a core that has been idle would
     // time them before it reaches its working clock, so it works for a while first.
     let mut warm = sounding_engine(8);
-    let mut buf = [0.0f32; BLOCK];
+    let mut buf = [0.0f32; SWEEP_BLOCK];
     let start = Instant::now();
     while start.elapsed().as_secs_f64() < 0.3 * scale {
         warm.process(&mut buf);
@@ -265,7 +264,7 @@ fn voice_sweep(scale: f64) -> Vec<(usize, f64)> {
     for n in [1usize, 2, 4, 8, 16, 32, 64] {
         let mut e = sounding_engine(n);
         assert_eq!(e.active_voices(), chord(n).len());
-        let blocks = ((0.25 * FS_HZ * scale) as usize / BLOCK).max(2);
+        let blocks = ((0.25 * FS_HZ * scale) as usize / SWEEP_BLOCK).max(2);
         let median = ns_per_voice_sample(&mut e, blocks, 9);
         println!("{n:>3}, {median:8.1}, {:8.1}", median * n as f64);
         rows.push((n, median));
