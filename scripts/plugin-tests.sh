@@ -3,7 +3,7 @@
 #   - CLAP: tests/clap-host (clack-host) loads the debug bundle built with
 #     `assert_process_allocs` (an allocation in process() aborts the test run);
 #   - VST3: tests/vst3-host (the `vst3` bindings) plays note expressions, which
-#     pedalboard cannot send, and pedalboard (PyPI, JUCE-based) in a venv runs
+#     pedalboard cannot send, and unloads the module under a thread that played it; pedalboard (PyPI, JUCE-based) in a venv runs
 #     tests/vst3/test_vst3.py.
 # Needs: the Rust toolchain, python3 with the venv module (Debian: python3-venv), and
 # network access to crates.io and PyPI. No other Debian package.
@@ -24,7 +24,7 @@ echo "== CLAP host tests (clack-host)"
 FULCRUM_CLAP="$target/bundled/Fulcrum.clap" CARGO_TARGET_DIR="$target/clap-host" \
   cargo test --manifest-path tests/clap-host/Cargo.toml -- --test-threads 2 --nocapture
 
-echo "== VST3 note expressions (tests/vst3-host)"
+echo "== VST3 note expressions and unloading (tests/vst3-host)"
 FULCRUM_VST3="$target/bundled/Fulcrum.vst3" CARGO_TARGET_DIR="$target/vst3-host" \
   cargo test --manifest-path tests/vst3-host/Cargo.toml -- --test-threads 2 --nocapture
 

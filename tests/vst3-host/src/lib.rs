@@ -62,6 +62,16 @@ pub fn bundle_path() -> PathBuf {
     target.join("bundled/Fulcrum.vst3")
 }
 
+/// The shared library of the VST3 bundle at `bundle`, for this platform.
+pub fn module_path(bundle: &Path) -> Result<PathBuf, AnyError> {
+    let name = bundle.file_stem().ok_or("the bundle has no name")?;
+    Ok(bundle
+        .join("Contents")
+        .join(format!("{}-linux", std::env::consts::ARCH))
+        .join(name)
+        .with_extension("so"))
+}
+
 /// Frames in `seconds` at [`FS_HZ`].
 pub fn frames(seconds: f64) -> usize {
     (seconds * FS_HZ).round() as usize
@@ -200,12 +210,7 @@ impl Plugin {
 
     /// Loads the bundle at `bundle` and makes an active instance.
     pub fn load(bundle: &Path) -> Result<Self, AnyError> {
-        let name = bundle.file_stem().ok_or("the bundle has no name")?;
-        let module = bundle
-            .join("Contents")
-            .join(format!("{}-linux", std::env::consts::ARCH))
-            .join(name)
-            .with_extension("so");
+        let module = module_path(bundle)?;
         // SAFETY: the module is the plugin under test, a VST3 module for this platform.
         let library = unsafe { libloading::Library::new(&module) }?;
         // SAFETY: the symbols have the types the VST3 module interface gives them, and the
