@@ -361,9 +361,10 @@ fn through_the_tube_the_hum_is_dark() {
 
 /// The same for the woman.
 #[test]
-#[ignore = "the woman's [M] through the tube: 1-4 kHz 24.1 dB below 50-500 Hz (bound 25); \
-            its strongest peak above the murmur is a narrow resonance of the closed tract at \
-            3378 Hz (31 Hz wide), heard through the port"]
+#[ignore = "the woman's [M] through the tube: 1-4 kHz 24.2 dB below 50-500 Hz (bound 25); \
+            the band's strongest harmonics are 1100 Hz (27 dB below the first two) and 2640 Hz \
+            (33 dB below): the nose's resonance near 1.1 kHz lies below her /m/'s zero \
+            (1264 Hz), which does not cancel it"]
 fn through_the_tube_the_womans_hum_is_dark() {
     the_hum_of_is_dark(&[VoiceType::WOMAN], TractKind::Tube);
 }
@@ -593,9 +594,6 @@ fn every_block_size_sings_the_same() {
 /// host's Nyquist frequency): the man's /s/ and /ʃ/ peak where they should and his hum is
 /// dark.
 #[test]
-#[ignore = "the hum's 1-4 kHz band lies 24.6 dB (16 kHz) and 24.99 dB (44.1 kHz) below its \
-            50-500 Hz band (bound 25); 22.05, 48, 96 and 192 kHz hold (25.5-25.8 dB); /s/ and /ʃ/ \
-            hold at every rate (/s/ 5084-6793 Hz, at least 2271 Hz above /ʃ/)"]
 fn through_the_tube_every_rate_sings_the_same_fricatives_and_hum() {
     for fs in [16_000.0, 22_050.0, 44_100.0, 48_000.0, 96_000.0, 192_000.0] {
         let at = |t: f64| (t * fs) as usize;

@@ -18,12 +18,13 @@
 //! `G·(1 − z⁻¹)·(1 − R(z))·F_{n−1}/√Z_{n−1}`.
 //!
 //! With the nose open, its own chain from the velum to the nostrils gives its
-//! reflectance `H(z) = B₀/F₀` seen from the port (its waves as the tube's), and the
+//! reflectance `H(z) = B₀/F₀` seen from the port (its waves as the tube's; in `zᵐ` for
+//! its `m` interleaved lattices, each of whose delays is `m` steps), and the
 //! three-port junction at the velum (`z·wᵢ⁻ = g·(vᵢ·p − wᵢ⁺)`, `p = 2·Σ vᵢ·wᵢ⁺`) closed by
-//! it becomes a two-port of the main chain: with `q = 2/(1 − 2g·v_n²·H/(z + g·H))`,
+//! it becomes a two-port of the main chain: with `q = 2/(1 − 2g·v_n²·H/(zᵐ + g·H))`,
 //! `B_J = ((z·B_{J−1} + g·F_{J−1})/(g·v_l·q) − v_l·F_{J−1})/v_r` and
 //! `z·F_J = g·(v_r·p − B_J)`, `p = q·(v_l·F_{J−1} + v_r·B_J)`. The wave into the nose is
-//! `X = g·v_n·p/(z + g·H)`, and the nostrils radiate as the lips do, added to them.
+//! `X = g·v_n·p/(zᵐ + g·H)`, and the nostrils radiate as the lips do, added to them.
 
 use crate::offline::formant_measure::{dips, peaks};
 use crate::tract::{NoseView, Tube, TubeView};
@@ -111,6 +112,9 @@ fn reflection((b0, b1, a1): (f64, f64, f64), zi: Complex) -> Complex {
 /// The nose at `z`: its reflectance `H = B₀/F₀` at the port, and the wave arriving at
 /// the nostrils per unit of `F₀`.
 fn nose_response(nose: &NoseView, z: Complex, zi: Complex) -> (Complex, Complex) {
+    // Each of the nose's delays is `lattices` steps of the tube.
+    let power = |x: Complex| (1..nose.lattices).fold(x, |acc, _| acc * x);
+    let (z, zi) = (power(z), power(zi));
     let mut a = (Complex::ONE, Complex::ZERO);
     let mut b = (Complex::ZERO, Complex::ONE);
     for j in 1..nose.k.len() {
@@ -143,14 +147,17 @@ impl TubeView {
                 Some((nose, (h, _))) if j == self.velum_junction => {
                     let (vl, vr, vn) = nose.v;
                     let gh = h.scale(g);
+                    // The wave into the nose enters its lattice `m` steps before it
+                    // scatters there: `zᵐ·X = g·(v_n·p − H·X)`.
+                    let zm = (1..nose.lattices).fold(z, |acc, _| acc * z);
                     let q = Complex::real(2.0)
-                        / (Complex::ONE - (h.scale(2.0 * g * vn * vn) / (z + gh)));
+                        / (Complex::ONE - (h.scale(2.0 * g * vn * vn) / (zm + gh)));
                     let three_port = |(f, bw): (Complex, Complex)| {
                         let right =
                             ((z * bw + f.scale(g)) / q.scale(g * vl) - f.scale(vl)).scale(1.0 / vr);
                         let p = q * (f.scale(vl) + right.scale(vr));
                         let f_next = (p.scale(vr) - right).scale(g) * zi;
-                        ((f_next, right), p.scale(g * vn) / (z + gh))
+                        ((f_next, right), p.scale(g * vn) / (zm + gh))
                     };
                     (a, xa) = three_port(a);
                     (b, xb) = three_port(b);
@@ -175,7 +182,8 @@ impl TubeView {
         let f_last = f0 * a.0 + bk0 * b.0;
         let mut radiated = (Complex::ONE - r) * f_last.scale(self.inv_sqrt_z_last);
         if let Some((nose, (_, per_entering))) = nose {
-            let rn = reflection(nose.nostrils, zi);
+            let zim = (1..nose.lattices).fold(zi, |acc, _| acc * zi);
+            let rn = reflection(nose.nostrils, zim);
             let arriving = (f0 * xa + bk0 * xb) * per_entering;
             radiated = radiated + (Complex::ONE - rn) * arriving.scale(nose.inv_sqrt_z_last);
         }

@@ -3,9 +3,11 @@
 //! tract's (joined sample by sample where the tract's pressure reaches the glottis), and a
 //! consonant's airflow sample by sample.
 
+use super::articulation::Articulator;
+use super::period::Period;
 use super::pressure::{INDEX, PieceInputs, PressureRamp};
-use super::source::{self, SourceInputs};
-use super::{DORMANT_PA, DORMANT_SAMPLES, FlowBlock, Stage, Voice};
+use super::source::{self, SampleDriver, SampleInputs, SourceInputs, VoiceSource};
+use super::{DORMANT_PA, DORMANT_SAMPLES, Envelope, FlowBlock, Stage, Voice};
 use crate::monitor::ScopeFrame;
 use crate::period::CONTROL_PERIOD;
 
@@ -154,21 +156,6 @@ impl Voice {
         if n > 0 { inputs.ps_pa[n - 1] } else { 0.0 }
     }
 
-    /// Hands the fold what moves of its geometry for the `s`-th sample from the period's
-    /// position: every parameter the flow reads at once, or the length alone.
-    #[inline]
-    fn hand_geometry(&mut self, s: usize) {
-        let p = &self.period;
-        if p.geometry_moves || p.length_moves {
-            let fraction = p.fraction(s);
-            if p.geometry_moves {
-                self.source.set_checked_params(p.glottis_at(fraction));
-            } else {
-                self.source.set_checked_length_m(p.length_at(fraction));
-            }
-        }
-    }
-
     /// [`drive_source`](Self::drive_source) with a consonant's airflow, sample by sample:
     /// each sample solves the oral pressure Po for the glottis's opening of the step
     /// before (see `articulation`), and the fold is driven by `Ps − Po`: the flow of eq.
@@ -179,55 +166,105 @@ impl Voice {
     /// glottis is abducted past the area where the folds vibrate. Shimmer perturbs the
     /// folds' vibration, so a glottis spread for a voiceless consonant passes none of it on
     /// to the pressure. The turbulence at the glottis joins the flow; the constriction's
-    /// goes to `flows.frication_pa`.
+    /// goes to `flows.frication_pa`. The source takes the samples in one run
+    /// ([`VoiceSource::render_driven`]), asking [`Airflow`] for each.
     fn drive_airflow(&mut self, flows: &mut FlowBlock, first: usize, n: usize) -> f64 {
         let ramp = PressureRamp::of(self);
         ramp.breath(self, &mut flows.gain[first..first + n]);
-        let p = self.period;
         let os = flows.os;
-        let (from_m2, to_m2) = p.abduction_m2;
-        let mut ps_pa = 0.0;
-        for (s, &k) in INDEX[..n].iter().enumerate() {
-            let w = ramp.w(k);
-            let abduction_m2 = from_m2 + (to_m2 - from_m2) * w;
-            let spread = (abduction_m2 / p.voicing_area_m2).min(1.0);
-            let shimmer = ramp.shimmer(k);
-            let ps_note = ramp.ps_note(k, shimmer + (1.0 - shimmer) * spread);
-            let level = self.envelope.tick();
-            let held = matches!(self.envelope.stage(), Stage::Attack | Stage::Sustain);
-            let ps_lungs = ps_note * level * level;
-            let air = self.articulator.sample(ps_lungs, self.source.observe().a2_m2, w);
-            ps_pa = (ps_lungs - air.po_pa).max(0.0);
-            let share = if ps_lungs > 0.0 { ps_pa / ps_lungs } else { 1.0 };
-            let above_pa = ps_note * share - p.threshold_pa;
-            let above_pa =
-                if abduction_m2 >= p.voicing_area_m2 { above_pa.min(0.0) } else { above_pa };
-            let swing_m = source::target_amplitude_m(above_pa) * if held { 1.0 } else { level };
-            let voiced = above_pa > 0.0;
-            if held && voiced {
-                // Started again whenever it stands nearly still while the pressure across
-                // it is above the threshold: a fold that voiced weakly into a closure
-                // would else grow back from a tiny swing at the drive's slow rate.
-                self.source.start_in_place(swing_m);
-            }
-            self.voiced = voiced;
-            self.hand_geometry(s);
-            let i = first + s;
-            let source_inputs = SourceInputs {
-                ps_pa: &[ps_pa],
-                swing_m: &[swing_m],
-                gain: &flows.gain[i..=i],
-                length_m: &[],
-            };
-            let own = &mut flows.own[i * os..(i + 1) * os];
-            self.source.render(p.f0_hz, source_inputs, own, &mut flows.host[i..=i]);
-            let u = air.aspiration_m3_per_s;
-            flows.host[i] += u;
-            let gain = flows.gain[i];
-            own.iter_mut().for_each(|x| *x += u * gain);
-            flows.frication_pa[i] = air.frication_pa;
-        }
+        let Self { source, envelope, articulator, period, voiced, .. } = self;
+        let mut airflow = Airflow {
+            ramp,
+            period,
+            envelope,
+            articulator,
+            gain: &flows.gain[first..first + n],
+            frication_pa: &mut flows.frication_pa[first..first + n],
+            voiced,
+            s: 0,
+            aspiration_m3_per_s: 0.0,
+            ps_pa: 0.0,
+        };
+        let own = &mut flows.own[first * os..(first + n) * os];
+        let host = &mut flows.host[first..first + n];
+        source.render_driven(period.f0_hz, n, &mut airflow, own, host);
+        let ps_pa = airflow.ps_pa;
         self.period.pos += n;
         ps_pa
     }
+}
+
+/// A consonant's airflow handing the source each sample's inputs
+/// ([`Voice::drive_airflow`]).
+struct Airflow<'a> {
+    ramp: PressureRamp,
+    period: &'a Period,
+    envelope: &'a mut Envelope,
+    articulator: &'a mut Articulator,
+    /// The breath's factor on each sample's flow, and the frication of each, Pa.
+    gain: &'a [f64],
+    frication_pa: &'a mut [f64],
+    voiced: &'a mut bool,
+    /// The sample whose inputs were handed last, its aspiration as a flow, m³/s, and the
+    /// pressure across the glottis, Pa.
+    s: usize,
+    aspiration_m3_per_s: f64,
+    ps_pa: f64,
+}
+
+impl SampleDriver for Airflow<'_> {
+    fn inputs(&mut self, source: &mut VoiceSource) -> SampleInputs {
+        let (s, p, ramp) = (self.s, self.period, &self.ramp);
+        let k = INDEX[s];
+        let w = ramp.w(k);
+        let (from_m2, to_m2) = p.abduction_m2;
+        let abduction_m2 = from_m2 + (to_m2 - from_m2) * w;
+        let spread = (abduction_m2 / p.voicing_area_m2).min(1.0);
+        let shimmer = ramp.shimmer(k);
+        let ps_note = ramp.ps_note(k, shimmer + (1.0 - shimmer) * spread);
+        let level = self.envelope.tick();
+        let held = matches!(self.envelope.stage(), Stage::Attack | Stage::Sustain);
+        let ps_lungs = ps_note * level * level;
+        let air = self.articulator.sample(ps_lungs, source.observe().a2_m2, w);
+        let ps_pa = (ps_lungs - air.po_pa).max(0.0);
+        let share = if ps_lungs > 0.0 { ps_pa / ps_lungs } else { 1.0 };
+        let above_pa = ps_note * share - p.threshold_pa;
+        let above_pa = if abduction_m2 >= p.voicing_area_m2 { above_pa.min(0.0) } else { above_pa };
+        let swing_m = source::target_amplitude_m(above_pa) * if held { 1.0 } else { level };
+        let voiced = above_pa > 0.0;
+        // Started again whenever it stands nearly still while the pressure across it is
+        // above the threshold: a fold that voiced weakly into a closure would else grow
+        // back from a tiny swing at the drive's slow rate.
+        let started = held && voiced && source.start_in_place(swing_m);
+        *self.voiced = voiced;
+        let moved = hand_geometry(p, source, s);
+        self.aspiration_m3_per_s = air.aspiration_m3_per_s;
+        self.frication_pa[s] = air.frication_pa;
+        self.ps_pa = ps_pa;
+        SampleInputs { ps_pa, swing_m, gain: self.gain[s], moved: started || moved }
+    }
+
+    fn take(&mut self, own: &mut [f64], host: &mut f64) {
+        let (u, gain) = (self.aspiration_m3_per_s, self.gain[self.s]);
+        *host += u;
+        own.iter_mut().for_each(|x| *x += u * gain);
+        self.s += 1;
+    }
+}
+
+/// Hands the fold what moves of its geometry for the `s`-th sample from the period's
+/// position: every parameter the flow reads at once, or the length alone. Whether it
+/// handed anything.
+#[inline]
+fn hand_geometry(p: &Period, source: &mut VoiceSource, s: usize) -> bool {
+    if !(p.geometry_moves || p.length_moves) {
+        return false;
+    }
+    let fraction = p.fraction(s);
+    if p.geometry_moves {
+        source.set_checked_params(p.glottis_at(fraction));
+    } else {
+        source.set_checked_length_m(p.length_at(fraction));
+    }
+    true
 }

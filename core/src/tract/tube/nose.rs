@@ -1,15 +1,23 @@
-//! The nose: a side branch of the tube at the velum, its own sections at the tube's
-//! internal rate, joined to the tube by a three-port junction and radiating at the
-//! nostrils.
+//! The nose: a side branch of the tube at the velum, joined to the tube by a three-port
+//! junction and radiating at the nostrils.
 //!
 //! Its areas are `assets/phonemes/nasal-tract.csv`'s: 19 sections of 0.6 cm from the
 //! velum to the nostrils (Dang, Honda & Suzuki 1994, subject 1, as VocalTractLab takes
 //! them), both passages together, scaled with the voice (lengths × s, areas × s², s the
 //! tract's length over the man's 17 cm); the port tapers into the fixed nose as
 //! VocalTractLab sets it, `A_i = A_port + i²·(A_4 − A_port)/16` over the first four
-//! table sections. The nose is laid over whole sections of the internal rate, its length
-//! rounded to the nearest (within half a section, 0.2 cm at 80 kHz). The paranasal
-//! sinuses of the table are left out.
+//! table sections. The paranasal sinuses of the table are left out.
+//!
+//! The nose's sections are `m` steps of the tube's internal rate long, `m` the most that
+//! keeps its own rate (the internal rate over `m`) at least [`MIN_NOSE_RATE_HZ`]: two at
+//! 80–96 kHz, four at 192 kHz. A lattice whose every delay is `m` steps is `m` lattices
+//! of one-step sections at the rate over `m`, taking the steps in turn, each the whole
+//! nose; its response is the single lattice's `H(zᵐ)`. So each step scatters one of them,
+//! an `m`-th of the junctions of a nose laid at the internal rate, and below half its own
+//! rate (20 kHz and more) it responds as a nose laid at that rate. At every host rate the
+//! nose so has nearly the same sections (0.73–0.875 cm, against the table's 0.6), and its
+//! length is rounded to whole ones (within half a section, 0.44 cm at 40 kHz). Each
+//! section takes the table's mean over its span (`Nose::lay`).
 //!
 //! The junction at the velum (the table's place, 0.527 of the tract from the glottis, the
 //! top of Stevens' pharynx) joins the tube's two sections there and the nose's first,
@@ -32,6 +40,11 @@ use super::params::TubeParams;
 use crate::dsp::simd::Lanes;
 use crate::tract::radiation::{LipReflection, lip_reflection};
 use crate::vowel::{DataError, data_error, data_number, data_rows, mean_section_area};
+
+/// The least rate the nose's own lattices run at, Hz: sections of at most c/40 kHz,
+/// 0.875 cm at the default speed of sound, against the table's 0.6 cm, and a response true
+/// to 20 kHz, above what the glottis puts into it.
+pub(super) const MIN_NOSE_RATE_HZ: f64 = 40_000.0;
 
 /// Where the nose joins the tract, a fraction of its length from the glottis
 /// (`nasal-tract.csv`'s junction row: the man's pharynx, 8.9 of 16.9 cm, Stevens 1998
@@ -138,38 +151,48 @@ enum State {
     RingingOut,
 }
 
+/// One of the nose's interleaved lattices (see the [module](self) docs): the wave
+/// arriving at the nostril end of each section and at the velum end (f32, as the tube's),
+/// and the nostrils' radiation.
+#[derive(Clone, Debug)]
+struct Lattice {
+    fwd: Vec<f32>,
+    bwd: Vec<f32>,
+    nostrils: LipReflection,
+}
+
 /// The nose's geometry, waves and junction; see the [module](self) docs.
 #[derive(Clone, Debug)]
 pub(super) struct Nose {
     table: &'static NasalTable,
     params: TubeParams,
+    /// The nose's own rate, Hz: the tube's over the lattices' count.
     rate_hz: f64,
+    /// The lattices, one stepped per step of the tube, and the one whose turn it is.
+    lattices: Vec<Lattice>,
+    turn: usize,
     /// The scale `s` it is laid at, and its sections.
     scale: f64,
     n: usize,
-    /// Each section's area from the table, m², and for the first sections the share of
-    /// the way from the port to the fixed nose (`i²/16`, VocalTractLab's taper).
+    /// Each section's area is `port_share·A_port + fixed_m2`, m²: the table's mean over
+    /// its span, where the first table sections are the taper's (see [`Nose::lay`]).
+    port_share: Vec<f64>,
     fixed_m2: Vec<f64>,
-    taper: Vec<f64>,
-    /// The table's fifth section's area, where the taper ends, m².
-    taper_end_m2: f64,
+    /// The sections the port's area reaches into (those with a port share).
+    tapered: usize,
     area_m2: Vec<f64>,
     /// Junction `j` between sections `j − 1` and `j` (index 0 unused), loss included, in
     /// f32 as the tube's (the waves scatter in the same lanes); zero from section `n` on.
     k: Vec<f32>,
     t: Vec<f32>,
-    /// The per-step loss gain the nose's junctions were computed with: the tube's times
-    /// [`nasal_gain`](Self::nasal_gain).
+    /// The loss gain per step of a lattice the nose's junctions were computed with: the
+    /// tube's over as many steps times [`nasal_gain`](Self::nasal_gain).
     loss_gain: f64,
     /// The tube's per-step loss gain, which the three-port junction at the velum takes.
     tube_gain: f64,
-    /// The nose's own extra loss per step, [`NASAL_LOSS_BANDWIDTH_HZ`] at the rate.
+    /// The nose's own extra loss per step of a lattice, [`NASAL_LOSS_BANDWIDTH_HZ`] at its
+    /// rate.
     nasal_gain: f64,
-    /// The wave arriving at the nostril end of each section, and at the velum end (f32,
-    /// as the tube's).
-    fwd: Vec<f32>,
-    bwd: Vec<f32>,
-    nostrils: LipReflection,
     nostril_coefficients: (f64, f64, f64),
     inv_sqrt_z_last: f64,
     /// The port's area, m², where it ramps to and its step per host sample.
@@ -183,10 +206,12 @@ pub(super) struct Nose {
 }
 
 impl Nose {
-    /// A closed nose for a tube of `params` at `rate_hz`, its buffers large enough for the
-    /// longest tract.
-    pub fn new(params: TubeParams, rate_hz: f64) -> Result<Self, DataError> {
+    /// A closed nose for a tube of `params` whose internal rate is `internal_rate_hz`, its
+    /// buffers large enough for the longest tract.
+    pub fn new(params: TubeParams, internal_rate_hz: f64) -> Result<Self, DataError> {
         let table = nasal_table()?;
+        let count = lattice_count(internal_rate_hz);
+        let rate_hz = internal_rate_hz / count as f64;
         let longest = super::TRACT_LENGTH_RANGE_CM.1 / TABLE_TRACT_LENGTH_CM;
         let most = sections_for(table, longest, rate_hz, params.speed_of_sound_m_per_s);
         // The junctions scatter in whole groups of lanes (see `Steps::step`), those beyond
@@ -194,24 +219,25 @@ impl Nose {
         let len = most.div_ceil(GROUP) * GROUP + GROUP + 1;
         let zeros = || vec![0.0; len];
         let zeros32 = || vec![0.0f32; len];
+        let lattice =
+            || Lattice { fwd: zeros32(), bwd: zeros32(), nostrils: LipReflection::default() };
         let mut nose = Self {
             table,
             params,
             rate_hz,
+            lattices: (0..count).map(|_| lattice()).collect(),
+            turn: 0,
             scale: 0.0,
             n: 2,
+            port_share: zeros(),
             fixed_m2: zeros(),
-            taper: zeros(),
-            taper_end_m2: 0.0,
+            tapered: 0,
             area_m2: zeros(),
             k: zeros32(),
             t: zeros32(),
             loss_gain: 1.0,
             tube_gain: 1.0,
             nasal_gain: (-core::f64::consts::PI * NASAL_LOSS_BANDWIDTH_HZ / rate_hz).exp(),
-            fwd: zeros32(),
-            bwd: zeros32(),
-            nostrils: LipReflection::default(),
             nostril_coefficients: (-1.0, 0.0, 0.0),
             inv_sqrt_z_last: 0.0,
             port_m2: 0.0,
@@ -231,23 +257,45 @@ impl Nose {
         nasal_table().unwrap().place
     }
 
-    /// Lays the nose for a tract `scale` times the man's, with the loss gain `g`.
+    /// Lays the nose for a tract `scale` times the man's, with the loss gain `g`. A
+    /// section's area is the table's mean over its span: of the logarithms where it
+    /// lies beyond the taper, and of the areas, linear in the port's, where it overlaps
+    /// the taper's table sections `i < 4`, whose areas are `A_port + i²·(A_4 − A_port)/16`.
+    /// So the port's own area spans the first table section (0.6 cm × s) whatever the
+    /// rate, as in VocalTractLab.
     fn lay(&mut self, scale: f64, g: f64) {
         let table = self.table;
         let c = self.params.speed_of_sound_m_per_s;
-        let n = sections_for(table, scale, self.rate_hz, c).clamp(2, self.fwd.len() - GROUP - 1);
+        let most = self.k.len() - GROUP - 1;
+        let n = sections_for(table, scale, self.rate_hz, c).clamp(2, most);
         let s2 = scale * scale;
         let points = table.areas_m2.len() as f64;
-        let logs = &table.logs;
+        let taper_end_m2 = table.areas_m2[TAPER_SECTIONS as usize];
+        let mut tapered = 0;
         for i in 0..n {
             let (from, to) = (i as f64 / n as f64, (i + 1) as f64 / n as f64);
-            self.fixed_m2[i] = mean_section_area(logs, from, to).exp() * s2;
-            // The section's centre in table sections, from the first one's centre.
-            let u = (0.5 * (from + to) * points - 0.5).max(0.0);
-            self.taper[i] =
-                if u < TAPER_SECTIONS { u * u / (TAPER_SECTIONS * TAPER_SECTIONS) } else { 1.0 };
+            let (a, b) = (from * points, to * points);
+            if a >= TAPER_SECTIONS {
+                self.port_share[i] = 0.0;
+                self.fixed_m2[i] = mean_section_area(&table.logs, from, to).exp() * s2;
+                continue;
+            }
+            tapered = i + 1;
+            let (mut share, mut fixed) = (0.0, 0.0);
+            for j in 0..points as usize {
+                let overlap = (b.min((j + 1) as f64) - a.max(j as f64)).max(0.0);
+                if j < TAPER_SECTIONS as usize {
+                    let way = (j * j) as f64 / (TAPER_SECTIONS * TAPER_SECTIONS);
+                    share += overlap * (1.0 - way);
+                    fixed += overlap * way * taper_end_m2;
+                } else {
+                    fixed += overlap * table.areas_m2[j];
+                }
+            }
+            self.port_share[i] = share / (b - a);
+            self.fixed_m2[i] = fixed / (b - a) * s2;
         }
-        self.taper_end_m2 = table.areas_m2[TAPER_SECTIONS as usize] * s2;
+        self.tapered = tapered;
         self.scale = scale;
         self.n = n;
         self.k[n..].fill(0.0);
@@ -263,14 +311,16 @@ impl Nose {
 
     /// The sections' areas for the present port, and their junctions.
     fn set_areas(&mut self) {
-        let (port, end) = (self.port_m2, self.taper_end_m2);
-        for i in 0..self.n {
-            let share = self.taper[i];
-            self.area_m2[i] =
-                if share < 1.0 { port + share * (end - port) } else { self.fixed_m2[i] }
-                    .max(CLOSURE_FLOOR_M2);
-        }
+        self.set_port_areas(self.n);
         self.set_junctions(1..self.n);
+    }
+
+    /// The first `sections` sections' areas for the present port.
+    fn set_port_areas(&mut self, sections: usize) {
+        let port = self.port_m2;
+        for i in 0..sections {
+            self.area_m2[i] = (port * self.port_share[i] + self.fixed_m2[i]).max(CLOSURE_FLOOR_M2);
+        }
     }
 
     fn set_junctions(&mut self, junctions: core::ops::Range<usize>) {
@@ -333,7 +383,7 @@ impl Nose {
     pub fn host_sample(&mut self, sides_m2: (f64, f64), g: f64) {
         if g != self.tube_gain {
             self.tube_gain = g;
-            self.loss_gain = g * self.nasal_gain;
+            self.loss_gain = g.powi(self.lattices.len() as i32) * self.nasal_gain;
             self.set_junctions(1..self.n);
         }
         if self.ramp_left > 0 {
@@ -343,11 +393,8 @@ impl Nose {
             } else {
                 self.port_m2 + self.port_step_m2
             };
-            let tapered = self.taper[..self.n].iter().take_while(|&&s| s < 1.0).count();
-            let (port, end) = (self.port_m2, self.taper_end_m2);
-            for i in 0..tapered {
-                self.area_m2[i] = (port + self.taper[i] * (end - port)).max(CLOSURE_FLOOR_M2);
-            }
+            let tapered = self.tapered.min(self.n);
+            self.set_port_areas(tapered);
             self.set_junctions(1..(tapered + 1).min(self.n));
             if self.ramp_left == 0 && self.port_m2 == 0.0 {
                 self.state = State::RingingOut;
@@ -362,8 +409,10 @@ impl Nose {
             }
             State::RingingOut => {
                 let n = self.n;
-                let energy: f64 =
-                    self.fwd[..n].iter().chain(&self.bwd[..n]).map(|&w| f64::from(w * w)).sum();
+                let energy: f64 = (self.lattices.iter())
+                    .flat_map(|l| l.fwd[..n].iter().chain(&l.bwd[..n]))
+                    .map(|&w| f64::from(w * w))
+                    .sum();
                 if energy < SILENT_ENERGY {
                     self.silence();
                 }
@@ -385,7 +434,7 @@ impl Nose {
     ) -> (f64, f64, f64) {
         let (vl, vr, vn) = self.v;
         let g = self.tube_gain;
-        let from_nose = f64::from(self.bwd[0]);
+        let from_nose = f64::from(self.lattices[self.turn].bwd[0]);
         let p = 2.0 * (vl * from_glottis + vr * from_lips + vn * from_nose);
         let to_lips = g * (vr * p - from_lips);
         let to_glottis = g * (vl * p - from_glottis);
@@ -398,37 +447,44 @@ impl Nose {
     /// closed port. Returns the flow out of the nostrils, m³/s.
     #[inline(always)]
     pub fn step_alone<L: Lanes>(&mut self, lanes: L) -> f64 {
-        let back = self.loss_gain * f64::from(self.bwd[0]);
+        let back = self.loss_gain * f64::from(self.lattices[self.turn].bwd[0]);
         self.step_branch(lanes, back)
     }
 
-    /// The nose's own junctions and the nostrils for one step, `entering` its first
-    /// section at the velum; the nostrils' flow, m³/s.
+    /// The junctions and the nostrils of the lattice whose turn it is, `entering` its
+    /// first section at the velum; the nostrils' flow, m³/s. The next lattice's turn
+    /// follows.
     #[inline(always)]
     fn step_branch<L: Lanes>(&mut self, lanes: L, entering: f64) -> f64 {
         let n = self.n;
+        let turn = self.turn;
+        self.turn = if turn + 1 == self.lattices.len() { 0 } else { turn + 1 };
+        let lattice = &mut self.lattices[turn];
         // The junctions in whole groups, as the tube's: those from n on have k = t = 0 and
         // write zeros beyond the sections, and into bwd[n − 1], which the nostrils
         // overwrite.
         let m = (n - 1).div_ceil(GROUP) * GROUP;
-        let arriving = f64::from(self.fwd[n - 1]);
+        let arriving = f64::from(lattice.fwd[n - 1]);
         lanes.scatter_in_place(
             &self.k[1..=m],
             &self.t[1..=m],
-            &mut self.fwd[..=m],
-            &mut self.bwd[..=m],
+            &mut lattice.fwd[..=m],
+            &mut lattice.bwd[..=m],
         );
-        self.fwd[0] = entering as f32;
-        let reflected = self.nostrils.tick(arriving, self.nostril_coefficients);
-        self.bwd[n - 1] = (self.loss_gain * reflected) as f32;
+        lattice.fwd[0] = entering as f32;
+        let reflected = lattice.nostrils.tick(arriving, self.nostril_coefficients);
+        lattice.bwd[n - 1] = (self.loss_gain * reflected) as f32;
         (arriving - reflected) * self.inv_sqrt_z_last
     }
 
     /// Silence inside, the port closed, skipped.
     pub fn silence(&mut self) {
-        self.fwd.fill(0.0);
-        self.bwd.fill(0.0);
-        self.nostrils.reset();
+        for lattice in &mut self.lattices {
+            lattice.fwd.fill(0.0);
+            lattice.bwd.fill(0.0);
+            lattice.nostrils.reset();
+        }
+        self.turn = 0;
         self.state = State::Off;
         if self.port_target_m2 > 0.0 {
             self.state = State::Open;
@@ -443,10 +499,12 @@ impl Nose {
         self.silence();
     }
 
-    /// What the frequency-domain model reads: the junctions, the nostrils' reflection and
-    /// 1/√Z, the per-step loss gain and the three-port's `v`; `None` if the port is closed.
+    /// What the frequency-domain model reads: the lattices' count, their junctions, the
+    /// nostrils' reflection and 1/√Z, their per-step loss gain and the three-port's `v`;
+    /// `None` if the port is closed.
     pub fn view(&self) -> Option<NoseView> {
         self.open().then(|| NoseView {
+            lattices: self.lattices.len(),
             k: (0..self.n).map(|j| if j == 0 { 0.0 } else { self.junction(j).0 }).collect(),
             t: (0..self.n).map(|j| if j == 0 { 0.0 } else { self.junction(j).1 }).collect(),
             loss_gain: self.loss_gain,
@@ -466,6 +524,8 @@ impl Nose {
 /// The nose's coefficients, for `offline::tube_response`.
 #[derive(Clone, Debug)]
 pub(crate) struct NoseView {
+    /// The interleaved lattices: each section's delay, in steps of the tube.
+    pub lattices: usize,
     pub k: Vec<f64>,
     pub t: Vec<f64>,
     pub loss_gain: f64,
@@ -473,6 +533,12 @@ pub(crate) struct NoseView {
     pub inv_sqrt_z_last: f64,
     /// `vᵢ = √(Aᵢ/ΣA)` of the glottis's side, the lips' side and the nose.
     pub v: (f64, f64, f64),
+}
+
+/// The nose's interleaved lattices at the tube's internal rate `internal_rate_hz`: the
+/// most that keep each at [`MIN_NOSE_RATE_HZ`] or more, at least one.
+fn lattice_count(internal_rate_hz: f64) -> usize {
+    (internal_rate_hz / MIN_NOSE_RATE_HZ).floor().max(1.0) as usize
 }
 
 /// Sections of a nose `scale` times the table's at `rate_hz` with sound speed `c`.
@@ -495,23 +561,27 @@ mod tests {
         assert_eq!(Nose::table_place(), VELUM_PLACE_FRAC);
     }
 
-    /// The man's nose at 96 kHz: 11.4 cm in 31 sections of 0.36 cm; the port's taper
-    /// reaches the fixed nose at the table's fifth section; closed, its first section is
-    /// at the floor.
+    /// The man's nose in a tube at 96 kHz: two lattices at 48 kHz, 11.4 cm in 16 sections
+    /// of 0.73 cm; the port's area reaches the four that overlap the taper's table
+    /// sections, most of the first (whose 0.73 cm hold the port's 0.6) and less and less
+    /// of the next; closed, the first section is nearly shut.
     #[test]
     fn the_nose_is_laid_at_its_length_and_tapers_from_the_port() {
         let mut nose = Nose::new(TubeParams::default(), 96_000.0).unwrap();
-        assert_eq!(nose.sections(), 31);
-        assert_eq!(nose.area_m2[0], CLOSURE_FLOOR_M2);
+        assert_eq!((nose.lattices.len(), nose.sections(), nose.tapered), (2, 16, 4));
+        let share = &nose.port_share;
+        assert!(share[0] > 0.95 && share[1] < share[0] && share[3] < share[2], "{share:?}");
+        assert!(share[4..].iter().all(|&s| s == 0.0));
+        let open = nose.fixed_m2[4];
+        assert!(nose.area_m2[0] < 0.02 * open, "{} of {open}", nose.area_m2[0]);
         nose.set_port(0.4e-4, 17.0, 4);
         for _ in 0..4 {
             nose.host_sample((3e-4, 3e-4), 1.0);
         }
         assert!(nose.open());
-        assert!((nose.area_m2[0] - 0.4e-4).abs() < 1e-12);
+        let first = 0.4e-4 * nose.port_share[0] + nose.fixed_m2[0];
+        assert!((nose.area_m2[0] - first).abs() < 1e-12 && (first - 0.4e-4).abs() < 0.1e-4);
         assert!(nose.area_m2[1] > nose.area_m2[0]);
-        let fixed = nose.taper.iter().position(|&s| s >= 1.0).unwrap();
-        assert!((7..=8).contains(&fixed), "{fixed}");
         let (vl, vr, vn) = nose.v;
         assert!((vl * vl + vr * vr + vn * vn - 1.0).abs() < 1e-12);
     }
@@ -523,13 +593,13 @@ mod tests {
         let mut nose = Nose::new(TubeParams::default(), 96_000.0).unwrap();
         nose.set_port(0.5e-4, 17.0, 1);
         nose.host_sample((2e-4, 4e-4), 1.0);
-        nose.bwd[0] = 0.25;
+        nose.lattices[0].bwd[0] = 0.25;
         let (a, b) = (0.75, -0.25);
         let before = a * a + b * b + 0.25 * 0.25;
         let n = nose.n;
-        nose.fwd[n - 1] = 0.0;
+        nose.lattices[0].fwd[n - 1] = 0.0;
         let (to_lips, to_glottis, _) = nose.step_joined(BaselineLanes, a, b);
-        let into = f64::from(nose.fwd[0]);
+        let into = f64::from(nose.lattices[0].fwd[0]);
         let after = to_lips * to_lips + to_glottis * to_glottis + into * into;
         assert!((after - before).abs() < 1e-6, "{before} {after}");
     }

@@ -160,6 +160,8 @@ pub(crate) struct AeroSample {
 pub(super) struct Aero {
     fs_hz: f64,
     po_pa: f64,
+    /// The last sample's change of Po, Pa: the next step's start is Po plus it.
+    po_step_pa: f64,
     period: AeroPeriod,
     /// C/dt of the period, m³/(Pa·s).
     compliance_rate: f64,
@@ -208,6 +210,7 @@ impl Aero {
         Self {
             fs_hz,
             po_pa: 0.0,
+            po_step_pa: 0.0,
             period: AeroPeriod {
                 constricted: false,
                 reached_m2: (0.0, 0.0),
@@ -237,6 +240,7 @@ impl Aero {
     /// Back to rest: no pressure, no noise.
     pub(super) fn reset(&mut self) {
         self.po_pa = 0.0;
+        self.po_step_pa = 0.0;
         self.frication.reset();
         self.frication_high_pass.1 = [0.0; 2];
         self.aspiration.reset();
@@ -280,9 +284,13 @@ impl Aero {
             let velum = lerp(p.velum_m2).max(0.0);
             let out = (orifice + velum) * root2_rho;
             let glottis = ag_m2.max(0.0) * (2.0 / (p.kt * p.rho_kg_per_m3)).sqrt();
-            self.po_pa = solve(self.po_pa, ps_pa, glottis, out, self.compliance_rate);
+            let start = self.po_pa + self.po_step_pa;
+            let po = solve(self.po_pa, start, ps_pa, glottis, out, self.compliance_rate);
+            self.po_step_pa = po - self.po_pa;
+            self.po_pa = po;
         } else {
             self.po_pa = 0.0;
+            self.po_step_pa = 0.0;
         }
         let po = self.po_pa;
         let bernoulli = po.max(0.0).sqrt() * root2_rho;
@@ -344,7 +352,9 @@ fn signed_root(x: f64) -> f64 {
     x.abs().sqrt().copysign(x)
 }
 
-/// The oral pressure after one backward-Euler step from `p0_pa`: the root of
+/// The oral pressure after one backward-Euler step from `p0_pa`, Newton's steps starting
+/// from `start_pa` (the caller's guess: the last step's change carried on, which saves a
+/// step where Po moves smoothly): the root of
 /// `f(P) = c·(P − P0) − g·√(Ps − P) + k·√P` (each root signed), which increases
 /// monotonically in P, so that its root is unique and lies between min(0, Ps, P0) and
 /// max(0, Ps, P0). `g` and `k` are the glottis's and the outlets' `A·√(2/(kt·ρ))` and
@@ -354,22 +364,27 @@ fn signed_root(x: f64) -> f64 {
 /// there too), the root is found in the square root of whichever pressure is nearer to P0
 /// (see [`root_in_square_root`]); otherwise by [`bracketed_root`].
 #[inline]
-fn solve(p0_pa: f64, ps_pa: f64, g: f64, k: f64, c: f64) -> f64 {
+fn solve(p0_pa: f64, start_pa: f64, ps_pa: f64, g: f64, k: f64, c: f64) -> f64 {
     if !(p0_pa >= 0.0 && p0_pa <= ps_pa) {
         return bracketed_root(p0_pa, ps_pa, g, k, c);
     }
+    // The start lies in P0's half of [0, Ps], where its variable's square root is smooth:
+    // started near Ps in √P, a step would see the steep √(Ps − P) and barely move.
+    let start = if start_pa.is_finite() { start_pa.clamp(0.0, ps_pa) } else { p0_pa };
+    let half = 0.5 * ps_pa;
     if 2.0 * p0_pa <= ps_pa {
         // x = √P: c·(x² − P0) + k·x − g·√(Ps − x²).
-        let x = root_in_square_root(p0_pa, ps_pa, k, g, c);
+        let x = root_in_square_root(p0_pa, start.min(half), ps_pa, k, g, c);
         x * x
     } else {
         // x = √(Ps − P): c·(x² − (Ps − P0)) + g·x − k·√(Ps − x²), the same form.
-        let x = root_in_square_root(ps_pa - p0_pa, ps_pa, g, k, c);
+        let x = root_in_square_root(ps_pa - p0_pa, (ps_pa - start).min(half), ps_pa, g, k, c);
         ps_pa - x * x
     }
 }
 
-/// The root x in [0, √Ps] of `F(x) = c·(x² − q0) + a·x − b·√(Ps − x²)`, from `x = √q0`.
+/// The root x in [0, √Ps] of `F(x) = c·(x² − q0) + a·x − b·√(Ps − x²)`, from
+/// `x = √start` (`start` in [0, Ps]).
 /// [`solve`]'s equation in the square root of the oral pressure (`q0` = P0) or of the drop
 /// across the glottis (`q0` = Ps − P0). In P the equation's square roots are steep at the
 /// pressure that is near zero, so that Newton's steps there overshoot and fall back on
@@ -379,9 +394,9 @@ fn solve(p0_pa: f64, ps_pa: f64, g: f64, k: f64, c: f64) -> f64 {
 /// step would leave the bracket. Converged when a step moves x² by at most
 /// [`TOLERANCE_PA`], or the bracket has closed to it.
 #[inline]
-fn root_in_square_root(q0: f64, ps: f64, a: f64, b: f64, c: f64) -> f64 {
+fn root_in_square_root(q0: f64, start: f64, ps: f64, a: f64, b: f64, c: f64) -> f64 {
     let (mut lo, mut hi) = (0.0, ps.sqrt());
-    let mut x = q0.sqrt();
+    let mut x = start.sqrt();
     for _ in 0..MAX_STEPS {
         let rest = (ps - x * x).max(0.0).sqrt();
         let f = c * (x * x - q0) + a * x - b * rest;
@@ -536,7 +551,7 @@ mod tests {
             (400.0, 800.0, 1e-5, 1e-5),
         ] {
             let c = COMPLIANCE_M3_PER_PA * FS;
-            let p = solve(p0, ps, g, k, c);
+            let p = solve(p0, p0, ps, g, k, c);
             let f = |p: f64| c * (p - p0) - g * signed_root(ps - p) + k * signed_root(p);
             let tol = 1e-6;
             assert!(f(p - tol) <= 0.0 && f(p + tol) >= 0.0, "{p0} {ps} {g} {k}: P = {p}");
@@ -544,11 +559,12 @@ mod tests {
     }
 
     /// The root in the square root of the near pressure is the root, within a micropascal,
-    /// over the range of areas and pressures the consonants reach, from every start in
-    /// [0, Ps]. (Newton's steps in P, from which [`solve`] now falls back only outside
-    /// [0, Ps], stopped early in corners of this range: where the square root of P is
-    /// steep a step below the tolerance ended them short of a nasal's tiny Po, and where
-    /// a step lands on the bracket's end they bisected; here they missed by up to 9 Pa.)
+    /// over the range of areas and pressures the consonants reach, from every P0 in
+    /// [0, Ps] and Newton's steps started anywhere in it. (Newton's steps in P, from which
+    /// [`solve`] now falls back only outside [0, Ps], stopped early in corners of this
+    /// range: where the square root of P is steep a step below the tolerance ended them
+    /// short of a nasal's tiny Po, and where a step lands on the bracket's end they
+    /// bisected; here they missed by up to 9 Pa.)
     #[test]
     fn the_root_in_the_square_root_is_the_root() {
         let c = COMPLIANCE_M3_PER_PA * FS;
@@ -558,8 +574,9 @@ mod tests {
         for _ in 0..20_000 {
             let ps = draw(&mut noise, 1.0, 3000.0);
             let p0 = ps * (noise.uniform() + 0.5).clamp(0.0, 1.0);
+            let start = ps * (noise.uniform() + 0.5).clamp(0.0, 1.0);
             let (g, k) = (draw(&mut noise, 1e-7, 1e-4), draw(&mut noise, 1e-9, 1e-3));
-            let p = solve(p0, ps, g, k, c);
+            let p = solve(p0, start, ps, g, k, c);
             let f = |p: f64| c * (p - p0) - g * signed_root(ps - p) + k * signed_root(p);
             let tol = 1e-6;
             assert!(f(p - tol) <= 0.0 && f(p + tol) >= 0.0, "{p0} {ps} {g} {k}: P = {p}");

@@ -75,7 +75,7 @@ pub use drive::{
     target_amplitude_m,
 };
 pub use quality::{MAX_OVERSAMPLING, Quality};
-pub(crate) use run::SourceInputs;
+pub(crate) use run::{SampleDriver, SampleInputs, SourceInputs};
 
 use crate::dsp::Decimator;
 use crate::glottis::{Contact, Fold, GlottalSample, Glottis, GlottisParams, Model, ParamId};
@@ -359,7 +359,8 @@ impl VoiceSource {
     /// stands far from its rest, and put back there its flow would step by half a pulse
     /// (`consonants_do_not_click` in `core/tests/consonants.rs`). A fold already moving is
     /// left alone.
-    pub(crate) fn start_in_place(&mut self, swing_m: f64) {
+    /// Whether it was started.
+    pub(crate) fn start_in_place(&mut self, swing_m: f64) -> bool {
         let (x, v) = self.fold.glottis.state();
         let omega = core::f64::consts::TAU * self.f_linear_hz;
         // The swing now against 5% of the target's, compared in squares: this runs on
@@ -367,12 +368,13 @@ impl VoiceSource {
         let (dx, dv) = (x - self.tracker.center_m, v / omega);
         let least = 0.05 * swing_m;
         if dx * dx + dv * dv > least * least.abs() {
-            return;
+            return false;
         }
         let seed = self.seed_m(swing_m);
         self.fold.glottis.restore_state((x, v + omega * seed));
         self.tracker.restart(x);
         self.regulated = false;
+        true
     }
 
     /// Whether a consonant's airflow runs this period: the regulator's loop gain for it

@@ -28,6 +28,41 @@ impl SourceInputs<'_> {
     }
 }
 
+/// One sample's inputs from a [`SampleDriver`]: as [`SourceInputs`] holds them, and whether
+/// the driver started the fold in place or handed it its geometry before the sample (so
+/// that the run takes the drive and the step anew).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct SampleInputs {
+    pub ps_pa: f64,
+    pub swing_m: f64,
+    pub gain: f64,
+    pub moved: bool,
+}
+
+/// What drives [`VoiceSource::render_driven`] where each sample's inputs follow from the
+/// source's latest state (a consonant's airflow: the oral pressure from the glottis's
+/// opening of the sample before), and takes each sample's flow.
+pub(crate) trait SampleDriver {
+    /// The next sample's inputs, from the source as the last sample left it.
+    fn inputs(&mut self, source: &mut VoiceSource) -> SampleInputs;
+    /// The sample's steps (`own`, times the gain) and its decimated flow (`host`).
+    fn take(&mut self, own: &mut [f64], host: &mut f64);
+}
+
+/// What holds for a run of samples, taken once (and again where the fold moves).
+struct Run {
+    os: usize,
+    blamp: bool,
+    decimating: bool,
+    decimator: usize,
+    stall_s: f64,
+    ps_max: f64,
+    /// The step at the own pitch: it follows a new tuning correction from the sample
+    /// after the cycle that made it.
+    h_s: f64,
+    retune: bool,
+}
+
 impl VoiceSource {
     /// [`sample`](Self::sample) for each sample of `inputs` at the pitch `f0_hz`: the
     /// steps of sample `s` into `own[s·os..(s + 1)·os]` and its decimated flow into
@@ -70,6 +105,60 @@ impl VoiceSource {
         }
     }
 
+    /// [`render`](Self::render) of `n` samples whose inputs `driver` hands the source one
+    /// at a time, each after the sample before: the same steps as a run of
+    /// [`render`](Self::render) calls of one sample each, bit for bit, with what holds
+    /// for the run taken once (and again after the driver moved the fold). Never
+    /// allocates, locks or panics.
+    pub(crate) fn render_driven<D: SampleDriver>(
+        &mut self,
+        f0_hz: f64,
+        n: usize,
+        driver: &mut D,
+        own: &mut [f64],
+        host: &mut [f64],
+    ) {
+        let os = self.oversampling();
+        let n = n.min(host.len()).min(own.len() / os);
+        let mut run = self.begin_run(f0_hz);
+        for (own, host) in own.chunks_exact_mut(os).zip(host).take(n) {
+            let SampleInputs { ps_pa, swing_m, gain, moved } = driver.inputs(self);
+            if self.fade > 0.0 {
+                // A change of model fades out: two folds, sample by sample.
+                *host = self.sample(f0_hz, ps_pa, swing_m, gain, own);
+                run = self.begin_run(f0_hz);
+            } else {
+                if moved {
+                    run = self.begin_run(f0_hz);
+                }
+                if self.coupled {
+                    self.run_sample::<true>(&mut run, f0_hz, (ps_pa, swing_m, gain), own, host);
+                } else {
+                    self.run_sample::<false>(&mut run, f0_hz, (ps_pa, swing_m, gain), own, host);
+                }
+            }
+            driver.take(own, host);
+        }
+    }
+
+    /// What holds for a run from here: the oversampling, the corners, the decimator, the
+    /// stall's time, the drive and the step.
+    #[inline(always)]
+    fn begin_run(&mut self, f0_hz: f64) -> Run {
+        let os = self.oversampling();
+        self.fold.glottis.set_drive(self.drive_per_s());
+        Run {
+            os,
+            blamp: self.settings.quality.blamp,
+            decimating: os > 1 && self.decimating,
+            decimator: decimator_index(os),
+            stall_s: STALL_PERIODS * self.linear_period_s,
+            ps_max: ParamId::Ps.spec().max,
+            h_s: self.step_at(f0_hz, os),
+            retune: false,
+        }
+    }
+
     /// [`render`](Self::render) of samples with one fold sounding, compiled apart for a
     /// fold that feels a tract's pressure (`COUPLED`) and one that does not.
     #[inline(always)]
@@ -80,70 +169,76 @@ impl VoiceSource {
         own: &mut [f64],
         host: &mut [f64],
     ) {
-        let os = self.oversampling();
-        let blamp = self.settings.quality.blamp;
-        let decimating = os > 1 && self.decimating;
-        let decimator = decimator_index(os);
-        let stall_s = STALL_PERIODS * self.linear_period_s;
-        let ps_max = ParamId::Ps.spec().max;
-        self.fold.glottis.set_drive(self.drive_per_s());
-        // The step at the own pitch: it follows a new tuning correction from the sample
-        // after the cycle that made it.
-        let mut h_s = self.step_at(f0_hz, os);
-        let mut retune = false;
+        let mut run = self.begin_run(f0_hz);
         let samples = inputs.ps_pa.iter().zip(inputs.swing_m).zip(inputs.gain);
-        for (i, ((((&ps_pa, &swing_m), &gain), own), host)) in
-            samples.zip(own.chunks_exact_mut(os)).zip(host).enumerate()
+        for (i, (((&ps_pa, &swing_m), &gain), (own, host))) in
+            samples.zip(own.chunks_exact_mut(run.os).zip(host)).enumerate()
         {
             inputs.length_into(self, i);
-            if retune {
-                h_s = self.step_at(f0_hz, os);
-                retune = false;
-            }
-            // Within Ps's range; a NaN (never made by checked controls) would be 0.
-            self.fold.glottis.set_checked_pressure(ps_pa.max(0.0).min(ps_max));
-            let mut sub = 0.0;
-            for slot in own.iter_mut() {
-                sub = self.fold.step(h_s, blamp);
-                let (x1, _) = self.fold.glottis.state();
-                if COUPLED {
-                    self.measure_coupling(h_s);
-                }
-                if let Some(cycle) = self.tracker.track(x1, h_s) {
-                    self.on_cycle(cycle, swing_m);
-                    self.fold.glottis.set_drive(self.drive_per_s());
-                    retune = true;
-                } else if self.tracker.since_crossing_s > stall_s {
-                    let swing_now_m = self.tracker.restart(x1);
-                    self.regulate(swing_now_m, stall_s, swing_m);
-                    self.fold.glottis.set_drive(self.drive_per_s());
-                }
-                *slot = sub * gain;
-                if decimating {
-                    self.decimators[decimator].push(sub);
-                }
-            }
-            self.last_flow_m3_per_s = sub;
-            let (x1, _) = self.fold.glottis.state();
-            // False for a NaN too.
-            let within = x1.abs() <= DIVERGED_M;
-            if !within {
-                // Not reached with parameters in their ranges; should a fold ever run
-                // away, it goes back to rest instead of staying lost, and the sample is 0.
-                self.rest();
-                own.fill(0.0);
-                *host = 0.0;
-                self.fold.glottis.set_drive(self.drive_per_s());
-                continue;
-            }
-            self.fold.glottis.flush_tiny();
-            *host = if decimating {
-                self.decimators[decimator].output()
-            } else if os == 1 {
-                sub
-            } else {
-                0.0
-            };
+            self.run_sample::<COUPLED>(&mut run, f0_hz, (ps_pa, swing_m, gain), own, host);
         }
+    }
+
+    /// One sample of a run: the subglottal pressure, the swing aimed for and the factor
+    /// on the flow `(ps_pa, swing_m, gain)`, the steps into `own` and the decimated flow
+    /// into `host`.
+    #[inline(always)]
+    fn run_sample<const COUPLED: bool>(
+        &mut self,
+        run: &mut Run,
+        f0_hz: f64,
+        (ps_pa, swing_m, gain): (f64, f64, f64),
+        own: &mut [f64],
+        host: &mut f64,
+    ) {
+        if run.retune {
+            run.h_s = self.step_at(f0_hz, run.os);
+            run.retune = false;
+        }
+        let h_s = run.h_s;
+        // Within Ps's range; a NaN (never made by checked controls) would be 0.
+        self.fold.glottis.set_checked_pressure(ps_pa.max(0.0).min(run.ps_max));
+        let mut sub = 0.0;
+        for slot in own.iter_mut() {
+            sub = self.fold.step(h_s, run.blamp);
+            let (x1, _) = self.fold.glottis.state();
+            if COUPLED {
+                self.measure_coupling(h_s);
+            }
+            if let Some(cycle) = self.tracker.track(x1, h_s) {
+                self.on_cycle(cycle, swing_m);
+                self.fold.glottis.set_drive(self.drive_per_s());
+                run.retune = true;
+            } else if self.tracker.since_crossing_s > run.stall_s {
+                let swing_now_m = self.tracker.restart(x1);
+                self.regulate(swing_now_m, run.stall_s, swing_m);
+                self.fold.glottis.set_drive(self.drive_per_s());
+            }
+            *slot = sub * gain;
+            if run.decimating {
+                self.decimators[run.decimator].push(sub);
+            }
+        }
+        self.last_flow_m3_per_s = sub;
+        let (x1, _) = self.fold.glottis.state();
+        // False for a NaN too.
+        let within = x1.abs() <= DIVERGED_M;
+        if !within {
+            // Not reached with parameters in their ranges; should a fold ever run away, it
+            // goes back to rest instead of staying lost, and the sample is 0.
+            self.rest();
+            own.fill(0.0);
+            *host = 0.0;
+            self.fold.glottis.set_drive(self.drive_per_s());
+            return;
+        }
+        self.fold.glottis.flush_tiny();
+        *host = if run.decimating {
+            self.decimators[run.decimator].output()
+        } else if run.os == 1 {
+            sub
+        } else {
+            0.0
+        };
     }
 }
