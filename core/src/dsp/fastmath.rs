@@ -65,14 +65,18 @@ const EXP_SERIES: [f64; 12] = {
 #[inline]
 pub fn exp2(x: f64) -> f64 {
     let x = x.clamp(-1_000.0, 1_000.0);
-    let n = round(x);
+    let shifted = x + ROUND_SHIFT;
+    let n = shifted - ROUND_SHIFT;
     let t = (x - n) * core::f64::consts::LN_2;
     let mut p = EXP_SERIES[EXP_SERIES.len() - 1];
     for &c in EXP_SERIES[..EXP_SERIES.len() - 1].iter().rev() {
         p = p * t + c;
     }
-    // n + 1023 lies in 23…2023: the biased exponent of a normal number.
-    p * f64::from_bits(((n as i64 + 1023) as u64) << 52)
+    // The shifted sum's bits are 1.5·2^52's plus n (see `round`), so n + 1023 (in
+    // 23…2023: the biased exponent of a normal number) shifted into the exponent's place
+    // leaves 1.5·2^52's own bits beyond the word: 2^n without a conversion to an integer,
+    // which on plain x86-64 keeps a loop of these in lanes.
+    p * f64::from_bits(shifted.to_bits().wrapping_add(1023) << 52)
 }
 
 /// e^`x`, for `x` in ±690 (see [`exp2`]).
@@ -86,9 +90,11 @@ pub fn exp(x: f64) -> f64 {
 /// processors without SSE4.1, the baseline.)
 #[inline]
 fn round(x: f64) -> f64 {
-    const SHIFT: f64 = 6_755_399_441_055_744.0;
-    (x + SHIFT) - SHIFT
+    (x + ROUND_SHIFT) - ROUND_SHIFT
 }
+
+/// 1.5·2^52, [`round`]'s shift.
+const ROUND_SHIFT: f64 = 6_755_399_441_055_744.0;
 
 /// k! as a float (exact up to 22!).
 const fn factorial(k: usize) -> f64 {

@@ -98,33 +98,32 @@ impl LogShape {
     /// digits depend on nothing else.
     fn lay_moved(&self, grid: Grid, sections: &mut [f64]) {
         let Grid { n, frac } = grid;
-        let per_section = 1.0 / (n as f64 + frac);
-        let points = self.logs.len() as f64;
-        let (mut from, mut below) = (0.0, 0.0);
+        let (logs, sums) = (&self.logs[..], &self.sums[..]);
+        let Some(last) = logs.len().checked_sub(1) else {
+            return;
+        };
+        // A section but the first spans `points / (n + frac)` of the shape's points.
+        let per_section = logs.len() as f64 / (n as f64 + frac);
+        let inv_span = 1.0 / per_section;
         let sections = &mut sections[..n];
+        // The integral of the logarithms from the shape's start to `p` points (0…len):
+        // the running sum up to the point `p` falls in, and that point's share.
+        let log_integral = |p: f64| {
+            let i = (p.max(0.0) as usize).min(last);
+            sums.get(i).copied().unwrap_or(0.0) + (p - i as f64) * logs[i]
+        };
+        // Section 0 is `1 + frac` sections long.
+        let mut below = 0.0;
         for (i, section) in sections.iter_mut().enumerate() {
-            // Section 0 is `1 + frac` sections long.
-            let to = (i as f64 + 1.0 + frac) * per_section;
-            let up_to = self.log_integral(to);
-            *section = (up_to - below) / ((to - from) * points);
-            (from, below) = (to, up_to);
+            let p = (i as f64 + 1.0 + frac) * per_section;
+            let up_to = log_integral(p);
+            *section = if i == 0 { up_to / p } else { (up_to - below) * inv_span };
+            below = up_to;
         }
         // Apart, so that the exponentials run in lanes.
         for section in sections {
             *section = fastmath::exp(*section);
         }
-    }
-
-    /// The integral of the logarithms from the shape's start to `x` (0–1 of its
-    /// length), in units of its points: the running sum up to the point `x` falls in,
-    /// and that point's share.
-    #[inline]
-    fn log_integral(&self, x: f64) -> f64 {
-        let (logs, sums) = (&self.logs, &self.sums);
-        let p = x.clamp(0.0, 1.0) * logs.len() as f64;
-        // p lies in 0…len; at len the last point's whole share.
-        let i = (p as usize).min(logs.len().saturating_sub(1));
-        sums.get(i).copied().unwrap_or(0.0) + (p - i as f64) * logs.get(i).copied().unwrap_or(0.0)
     }
 }
 
