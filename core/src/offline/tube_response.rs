@@ -55,6 +55,11 @@ impl Complex {
         Self { re: self.re * s, im: self.im * s }
     }
 
+    /// `self` to the power `m` (at least 1).
+    fn powi(self, m: usize) -> Self {
+        (1..m).fold(self, |acc, _| acc * self)
+    }
+
     fn norm(self) -> f64 {
         self.re.hypot(self.im)
     }
@@ -109,12 +114,10 @@ fn reflection((b0, b1, a1): (f64, f64, f64), zi: Complex) -> Complex {
     (Complex::real(b0) + zi.scale(b1)) / (Complex::ONE + zi.scale(a1))
 }
 
-/// The nose at `z`: its reflectance `H = B₀/F₀` at the port, and the wave arriving at
-/// the nostrils per unit of `F₀`.
+/// The nose at `z` and `zi` raised to its lattices' count (each of its delays is that
+/// many steps of the tube): its reflectance `H = B₀/F₀` at the port, and the wave
+/// arriving at the nostrils per unit of `F₀`.
 fn nose_response(nose: &NoseView, z: Complex, zi: Complex) -> (Complex, Complex) {
-    // Each of the nose's delays is `lattices` steps of the tube.
-    let power = |x: Complex| (1..nose.lattices).fold(x, |acc, _| acc * x);
-    let (z, zi) = (power(z), power(zi));
     let mut a = (Complex::ONE, Complex::ZERO);
     let mut b = (Complex::ZERO, Complex::ONE);
     for j in 1..nose.k.len() {
@@ -136,7 +139,10 @@ impl TubeView {
         let zi = Complex::unit(-w);
         let n = self.k.len();
         let g = self.loss_gain;
-        let nose = self.nose.as_ref().map(|nose| (nose, nose_response(nose, z, zi)));
+        let nose = self.nose.as_ref().map(|nose| {
+            let (zm, zim) = (z.powi(nose.lattices), zi.powi(nose.lattices));
+            (nose, (zm, zim), nose_response(nose, zm, zim))
+        });
         // Two solutions of the chain, for (F_0, B_0) = (1, 0) and (0, 1), and the wave
         // each sends into the nose.
         let mut a = (Complex::ONE, Complex::ZERO);
@@ -144,12 +150,11 @@ impl TubeView {
         let (mut xa, mut xb) = (Complex::ZERO, Complex::ZERO);
         for j in 1..n {
             match nose {
-                Some((nose, (h, _))) if j == self.velum_junction => {
+                Some((nose, (zm, _), (h, _))) if j == self.velum_junction => {
                     let (vl, vr, vn) = nose.v;
                     let gh = h.scale(g);
                     // The wave into the nose enters its lattice `m` steps before it
                     // scatters there: `zᵐ·X = g·(v_n·p − H·X)`.
-                    let zm = (1..nose.lattices).fold(z, |acc, _| acc * z);
                     let q = Complex::real(2.0)
                         / (Complex::ONE - (h.scale(2.0 * g * vn * vn) / (zm + gh)));
                     let three_port = |(f, bw): (Complex, Complex)| {
@@ -181,8 +186,7 @@ impl TubeView {
         let bk0 = Complex::ZERO - rhs * m21 / det;
         let f_last = f0 * a.0 + bk0 * b.0;
         let mut radiated = (Complex::ONE - r) * f_last.scale(self.inv_sqrt_z_last);
-        if let Some((nose, (_, per_entering))) = nose {
-            let zim = (1..nose.lattices).fold(zi, |acc, _| acc * zi);
+        if let Some((nose, (_, zim), (_, per_entering))) = nose {
             let rn = reflection(nose.nostrils, zim);
             let arriving = (f0 * xa + bk0 * xb) * per_entering;
             radiated = radiated + (Complex::ONE - rn) * arriving.scale(nose.inv_sqrt_z_last);

@@ -242,3 +242,86 @@ impl VoiceSource {
         };
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::glottis::Model;
+    use crate::voice::source::{SourceSettings, target_amplitude_m};
+
+    const FS: f64 = 48_000.0;
+    const F0: f64 = 220.0;
+
+    /// A driver whose pressure follows the fold's latest exit area, as a consonant's
+    /// airflow does, and which starts the fold in place and moves its stiffness now and
+    /// then.
+    struct Follow {
+        i: usize,
+    }
+
+    impl SampleDriver for Follow {
+        fn inputs(&mut self, source: &mut VoiceSource) -> SampleInputs {
+            let i = self.i;
+            self.i += 1;
+            let ps_pa = 800.0 - 2e6 * source.observe().a2_m2.max(0.0);
+            let swing_m = target_amplitude_m(ps_pa);
+            let started = i % 500 == 0 && source.start_in_place(swing_m);
+            let moved = i % 97 == 0;
+            if moved {
+                let mut params = source.settings().params;
+                params.k_n_per_m = 80.0 + (i % 7) as f64;
+                source.set_checked_params(params);
+            }
+            SampleInputs { ps_pa, swing_m, gain: 0.9, moved: started || moved }
+        }
+
+        fn take(&mut self, own: &mut [f64], host: &mut f64) {
+            *host += 1e-6;
+            own.iter_mut().for_each(|x| *x += 1e-6);
+        }
+    }
+
+    /// `render_driven` over control periods gives, bit for bit, what `render` gives one
+    /// sample at a time with the same inputs, uncoupled and coupled, through restarts,
+    /// moves of K and a change of model that fades.
+    #[test]
+    fn a_driven_run_is_its_samples_rendered_one_by_one() {
+        for coupled in [false, true] {
+            let mut driven = VoiceSource::new(SourceSettings::default(), FS).unwrap();
+            driven.set_coupled(coupled);
+            driven.start(target_amplitude_m(800.0));
+            let mut single = driven.clone();
+            let os = driven.oversampling();
+            let (mut a, mut b) = (Follow { i: 0 }, Follow { i: 0 });
+            let (mut own_a, mut own_b) = (vec![0.0; 32 * os], vec![0.0; os]);
+            let (mut host_a, mut host_b) = ([0.0; 32], [0.0]);
+            for period in 0..300 {
+                if period == 150 {
+                    driven.set_model(Model::SurfaceWave);
+                    single.set_model(Model::SurfaceWave);
+                }
+                driven.render_driven(F0, 32, &mut a, &mut own_a, &mut host_a);
+                for s in 0..32 {
+                    let SampleInputs { ps_pa, swing_m, gain, .. } = b.inputs(&mut single);
+                    let inputs = SourceInputs {
+                        ps_pa: &[ps_pa],
+                        swing_m: &[swing_m],
+                        gain: &[gain],
+                        length_m: &[],
+                    };
+                    single.render(F0, inputs, &mut own_b, &mut host_b);
+                    b.take(&mut own_b, &mut host_b[0]);
+                    let at = format!("coupled {coupled}, period {period}, sample {s}");
+                    assert_eq!(host_a[s].to_bits(), host_b[0].to_bits(), "{at}");
+                    for (x, y) in own_a[s * os..(s + 1) * os].iter().zip(&own_b) {
+                        assert_eq!(x.to_bits(), y.to_bits(), "{at}");
+                    }
+                }
+            }
+            // Still voicing at the end: the flow pulses.
+            let (lo, hi) =
+                own_a.iter().fold((f64::MAX, f64::MIN), |(l, h), &x| (l.min(x), h.max(x)));
+            assert!(hi - lo > 1e-5, "coupled {coupled}: flow from {lo:e} to {hi:e} m³/s");
+        }
+    }
+}
