@@ -229,12 +229,19 @@ fn through_the_formant_filter_the_stops_burst_and_voice_at_their_onset_times() {
     sounded_vots_hold(&[VoiceType::MAN], TractKind::Formant);
 }
 
-/// The same for the woman and the child.
+/// The same for the woman.
 #[test]
-#[ignore = "the woman's [AA B AA] through the formant filter voices 26 ms after its burst \
-            (bound 25)"]
-fn through_the_formant_filter_the_womans_and_childs_stops_voice_at_their_onset_times() {
-    sounded_vots_hold(&[VoiceType::WOMAN, VoiceType::CHILD], TractKind::Formant);
+fn through_the_formant_filter_the_womans_stops_voice_at_their_onset_times() {
+    sounded_vots_hold(&[VoiceType::WOMAN], TractKind::Formant);
+}
+
+/// The same for the child.
+#[test]
+#[ignore = "the child's voiced stops through the formant filter voice 31 (B), 30 (D) and \
+            48 ms (G) after their bursts (bound 25); with the loci held at the vowel's, B and \
+            D voice at 11 and 17 ms, G at 43"]
+fn through_the_formant_filter_the_childs_stops_voice_at_their_onset_times() {
+    sounded_vots_hold(&[VoiceType::CHILD], TractKind::Formant);
 }
 
 /// The same through the tube, whose closure silences the sound and whose release bursts

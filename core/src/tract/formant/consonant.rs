@@ -4,7 +4,12 @@
 //!
 //! - **Loci.** While a consonant is reached by a degree d, the cascade's F1–F3 and B1–B3
 //!   move from the vowel's towards the consonant's (Klatt's Table III values), linearly in
-//!   Hz, as his synthesis by rule moves them.
+//!   Hz as his synthesis by rule moves them, but F1 linearly in its square: the cavity
+//!   behind a narrowing resonates through two inertances in parallel, the opening's
+//!   `ρl/A` and the walls', so that its F1² is the walls' resonance squared plus a
+//!   Helmholtz term proportional to A (Stevens 1998, "Acoustic Phonetics", ch. 3 and 7),
+//!   and the area moves linearly in d (see `voice::articulation`). F1 rises fast as a
+//!   closure opens and falls late as it closes, as in the tube.
 //! - **Closure.** Through a constriction of area A the flow divides between the opening's
 //!   acoustic mass `ρl/A` (l its length) and the yielding walls behind it, whose mass
 //!   with the air's compliance `V/(ρc²)` resonates at the closed tract's frequency f_w
@@ -56,6 +61,14 @@ const NEUTRAL: [f64; GAINS] = {
 /// The signs of the parallel F2–F6 and the bypass in the sum (Klatt 1980: `−F2 + F3 − F4
 /// + F5 − F6 − AB`).
 const SIGNS: [f64; 6] = [-1.0, 1.0, -1.0, 1.0, -1.0, -1.0];
+
+/// F1 between the vowel's `vowel_hz` and the consonant's locus `locus_hz` at the degree
+/// `d` (0 to 1) the consonant is reached to, Hz: linear in F1² (see the module docs).
+#[inline]
+pub(super) fn first_formant_hz(vowel_hz: f64, locus_hz: f64, d: f64) -> f64 {
+    let (v2, l2) = (vowel_hz * vowel_hz, locus_hz * locus_hz);
+    (v2 + d * (l2 - v2)).max(0.0).sqrt()
+}
 
 /// The consonant side of a formant filter: its targets, ramps and filters.
 #[derive(Clone, Debug)]
@@ -379,6 +392,19 @@ mod tests {
         let s2 = (VoiceType::WOMAN.tract_length_cm() / 17.0).powi(2);
         c.set(&s(0.1e-4 * s2), [3500.0, 4500.0]);
         assert!((c.targets[MOUTH] - 0.1 / (0.1 + walls_cm2)).abs() < 1e-9);
+    }
+
+    #[test]
+    fn f1_moves_in_its_square_from_the_vowel_to_the_locus() {
+        assert_eq!(first_formant_hz(850.0, 200.0, 0.0), 850.0);
+        assert_eq!(first_formant_hz(850.0, 200.0, 1.0), 200.0);
+        // Half open: F1² halfway, above the halfway frequency (525 Hz).
+        let half = first_formant_hz(850.0, 200.0, 0.5);
+        assert!((half * half - 0.5 * (850.0f64.powi(2) + 200.0f64.powi(2))).abs() < 1e-6);
+        assert!(half > 600.0, "{half}");
+        // And the other way for a locus above the vowel's F1.
+        let up = first_formant_hz(300.0, 700.0, 0.5);
+        assert!(up > 300.0 && up < 700.0 && up > 500.0, "{up}");
     }
 
     #[test]

@@ -461,13 +461,15 @@ impl FormantFilter {
     fn update(&mut self) {
         let rate_hz = self.internal_rate_hz();
         if let Some(&(loci, d)) = self.consonant.loci() {
-            // F1–F3 and B1–B3 towards the consonant's, linearly in Hz.
+            // F1–F3 and B1–B3 towards the consonant's: F1 in its square, the rest in Hz.
             for i in 0..RESONATORS {
                 let (f, b) = if i < 3 {
-                    (
-                        self.freq[i] + d * (loci[i] - self.freq[i]),
-                        self.bw[i] + d * (loci[3 + i] - self.bw[i]),
-                    )
+                    let f = if i == 0 {
+                        consonant::first_formant_hz(self.freq[0], loci[0], d)
+                    } else {
+                        self.freq[i] + d * (loci[i] - self.freq[i])
+                    };
+                    (f, self.bw[i] + d * (loci[3 + i] - self.bw[i]))
                 } else {
                     (self.freq[i], self.bw[i])
                 };
