@@ -238,8 +238,8 @@ fn through_the_formant_filter_the_womans_stops_voice_at_their_onset_times() {
 /// The same for the child.
 #[test]
 #[ignore = "the child's voiced stops through the formant filter voice 31 (B), 30 (D) and \
-            28 ms (G) after their bursts (bound 25); with the loci held at the vowel's, at \
-            11, 17 and 24 ms"]
+            48 ms (G) after their bursts (bound 25); with the loci held at the vowel's, B and \
+            D voice at 11 and 17 ms, G at 43"]
 fn through_the_formant_filter_the_childs_stops_voice_at_their_onset_times() {
     sounded_vots_hold(&[VoiceType::CHILD], TractKind::Formant);
 }

@@ -134,27 +134,20 @@ pub fn quiet_stretch_s(
     best
 }
 
-/// How far below the loudest of a signal's first difference (1 ms windows) a burst may
-/// lie, dB: a rise from a residue further down (a closure's last voicing a hundred
-/// decibels below the vowel) is no burst anyone hears.
-const BURST_RANGE_DB: f64 = 60.0;
-
 /// A stop's burst: the first instant within `from_s..to_s` (s) where the level of `x`'s
 /// first difference (which favours the burst's high frequencies over the voice bar's low
 /// ones) in 1 ms windows rises `rise_db` above the quietest it has been since `from_s`,
-/// to within [`BURST_RANGE_DB`] of its loudest anywhere in `x`, s. `None` if it never
-/// does.
+/// s. `None` if it never does.
 pub fn burst_s(x: &[f64], fs_hz: f64, from_s: f64, to_s: f64, rise_db: f64) -> Option<f64> {
     let d: Vec<f64> = x.windows(2).map(|w| w[1] - w[0]).collect();
     let levels = short_time_levels_db(&d, fs_hz, 0.001);
-    let heard = levels.iter().copied().fold(SILENT_DB, f64::max) - BURST_RANGE_DB;
     let (from, to) = ((from_s / HOP_S) as usize, ((to_s / HOP_S) as usize).min(levels.len()));
     let mut quietest = f64::INFINITY;
     for (i, &l) in levels.iter().enumerate().take(to).skip(from) {
         // Digital silence counts as far down, not as −∞.
         let l = l.max(SILENT_DB);
         quietest = quietest.min(l);
-        if l >= quietest + rise_db && l >= heard {
+        if l >= quietest + rise_db {
             return Some(i as f64 * HOP_S);
         }
     }
@@ -200,23 +193,5 @@ mod tests {
         assert!((onset - 0.191).abs() < 0.002, "voicing from {onset}");
         assert!(periodicity(&x, FS, 200.0, 100) > 0.99);
         assert!(periodicity(&x, FS, 200.0, 7300) < 0.5, "noise is not periodic");
-    }
-
-    #[test]
-    fn a_residue_far_below_the_voice_is_no_burst() {
-        let mut x = vcv();
-        // 1 ms of noise 100 dB below the burst's, 25 ms into the silence.
-        let mut noise = Noise::new(5);
-        for v in &mut x[6000..6048] {
-            *v = 3e-6 * noise.gaussian();
-        }
-        let burst = burst_s(&x, FS, 0.11, 0.25, 20.0).unwrap();
-        assert!((burst - 0.15).abs() < 0.0015, "burst at {burst}");
-        // The same residue 40 dB below the burst is one.
-        for v in &mut x[6000..6048] {
-            *v *= 1e3;
-        }
-        let early = burst_s(&x, FS, 0.11, 0.25, 20.0).unwrap();
-        assert!((early - 0.125).abs() < 0.0015, "burst at {early}");
     }
 }
