@@ -238,8 +238,9 @@ fn through_the_formant_filter_the_womans_stops_voice_at_their_onset_times() {
 /// The same for the child.
 #[test]
 #[ignore = "the child's voiced stops through the formant filter voice 31 (B), 30 (D) and \
-            48 ms (G) after their bursts (bound 25); with the loci held at the vowel's, B and \
-            D voice at 11 and 17 ms, G at 43"]
+            48 ms (G) after their bursts (bound 25; G's burst is found at a restart of voicing \
+            in the closure 20 ms before the release, 28 ms from the release); with the loci \
+            held at the vowel's, B and D voice at 11 and 17 ms"]
 fn through_the_formant_filter_the_childs_stops_voice_at_their_onset_times() {
     sounded_vots_hold(&[VoiceType::CHILD], TractKind::Formant);
 }

@@ -160,8 +160,10 @@ pub(crate) struct AeroSample {
 pub(super) struct Aero {
     fs_hz: f64,
     po_pa: f64,
-    /// The last sample's change of Po, Pa: the next step's start is Po plus it.
-    po_step_pa: f64,
+    /// The last sample's change of Po and the change before it, Pa: the next solve starts
+    /// from Po carried on in the second order (quadratic extrapolation), nearer the root
+    /// than the last change alone where Po moves smoothly.
+    po_steps_pa: (f64, f64),
     period: AeroPeriod,
     /// C/dt of the period, m³/(Pa·s).
     compliance_rate: f64,
@@ -210,7 +212,7 @@ impl Aero {
         Self {
             fs_hz,
             po_pa: 0.0,
-            po_step_pa: 0.0,
+            po_steps_pa: (0.0, 0.0),
             period: AeroPeriod {
                 constricted: false,
                 reached_m2: (0.0, 0.0),
@@ -240,7 +242,7 @@ impl Aero {
     /// Back to rest: no pressure, no noise.
     pub(super) fn reset(&mut self) {
         self.po_pa = 0.0;
-        self.po_step_pa = 0.0;
+        self.po_steps_pa = (0.0, 0.0);
         self.frication.reset();
         self.frication_high_pass.1 = [0.0; 2];
         self.aspiration.reset();
@@ -284,13 +286,15 @@ impl Aero {
             let velum = lerp(p.velum_m2).max(0.0);
             let out = (orifice + velum) * root2_rho;
             let glottis = ag_m2.max(0.0) * (2.0 / (p.kt * p.rho_kg_per_m3)).sqrt();
-            let start = self.po_pa + self.po_step_pa;
+            // Po carried on in the second order: its last change and that change's change.
+            let (step, before) = self.po_steps_pa;
+            let start = self.po_pa + 2.0 * step - before;
             let po = solve(self.po_pa, start, ps_pa, glottis, out, self.compliance_rate);
-            self.po_step_pa = po - self.po_pa;
+            self.po_steps_pa = (po - self.po_pa, step);
             self.po_pa = po;
         } else {
             self.po_pa = 0.0;
-            self.po_step_pa = 0.0;
+            self.po_steps_pa = (0.0, 0.0);
         }
         let po = self.po_pa;
         let bernoulli = po.max(0.0).sqrt() * root2_rho;
@@ -353,7 +357,7 @@ fn signed_root(x: f64) -> f64 {
 }
 
 /// The oral pressure after one backward-Euler step from `p0_pa`, Newton's steps starting
-/// from `start_pa` (the caller's guess: the last step's change carried on, which saves a
+/// from `start_pa` (the caller's guess: Po carried on from its last changes, which saves a
 /// step where Po moves smoothly): the root of
 /// `f(P) = c·(P − P0) − g·√(Ps − P) + k·√P` (each root signed), which increases
 /// monotonically in P, so that its root is unique and lies between min(0, Ps, P0) and
