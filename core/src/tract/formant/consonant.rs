@@ -9,7 +9,7 @@
 //!   `ρl/A` and the walls', so that its F1² is the walls' resonance squared plus a
 //!   Helmholtz term proportional to A (Stevens 1998, "Acoustic Phonetics", ch. 3 and 7),
 //!   and the area moves linearly in d (see `voice::articulation`). F1 rises fast as a
-//!   closure opens and falls late as it closes, as in the tube.
+//!   closure opens and falls late as it closes.
 //! - **Closure.** Through a constriction of area A the flow divides between the opening's
 //!   acoustic mass `ρl/A` (l its length) and the yielding walls behind it, whose mass
 //!   with the air's compliance `V/(ρc²)` resonates at the closed tract's frequency f_w
@@ -404,7 +404,7 @@ mod tests {
         assert!(half > 600.0, "{half}");
         // And the other way for a locus above the vowel's F1.
         let up = first_formant_hz(300.0, 700.0, 0.5);
-        assert!(up > 300.0 && up < 700.0 && up > 500.0, "{up}");
+        assert!((500.0..700.0).contains(&up), "{up}");
     }
 
     #[test]
