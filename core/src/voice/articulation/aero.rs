@@ -142,6 +142,35 @@ pub(super) struct AeroPeriod {
     pub rho_kg_per_m3: f64,
 }
 
+impl AeroPeriod {
+    /// What the period's settings give each of its samples, worked out once.
+    fn constants(&self) -> PeriodConstants {
+        let rho = self.rho_kg_per_m3;
+        PeriodConstants {
+            root2_rho: (2.0 / rho).sqrt(),
+            root2_kt_rho: (2.0 / (self.kt * rho)).sqrt(),
+            kt_rho: self.kt * rho,
+            two_rho_c: 2.0 * rho * SPEED_OF_SOUND_M_PER_S,
+            s2: self.scale * self.scale,
+        }
+    }
+}
+
+/// The constants of a period's samples ([`AeroPeriod::constants`]).
+#[derive(Clone, Copy, Debug)]
+struct PeriodConstants {
+    /// √(2/ρ) and √(2/(kt·ρ)): the flow through an orifice and through the glottis per m²
+    /// of area and per √Pa of the pressure across it.
+    root2_rho: f64,
+    root2_kt_rho: f64,
+    /// kt·ρ.
+    kt_rho: f64,
+    /// 2ρc: a pressure source between two sections of area A drives the flow p·A/(2ρc).
+    two_rho_c: f64,
+    /// The tract's size over the man's, squared.
+    s2: f64,
+}
+
 /// One sample of the aerodynamics.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub(crate) struct AeroSample {
@@ -165,6 +194,7 @@ pub(super) struct Aero {
     /// than the last change alone where Po moves smoothly.
     po_steps_pa: (f64, f64),
     period: AeroPeriod,
+    constants: PeriodConstants,
     /// C/dt of the period, m³/(Pa·s).
     compliance_rate: f64,
     /// The rise limit's coefficient per sample.
@@ -209,23 +239,25 @@ const TAPER_END_M2: f64 = 1.0e-4;
 impl Aero {
     /// At rest (Po = 0), at `fs_hz`, its noise seeded by `seed`.
     pub(super) fn new(fs_hz: f64, seed: u64) -> Self {
+        let period = AeroPeriod {
+            constricted: false,
+            reached_m2: (0.0, 0.0),
+            substrate_m2: 1.0,
+            velum_m2: (0.0, 0.0),
+            frication_gain: 0.0,
+            frication_corner_hz: 1000.0,
+            aspiration: (0.0, 0.0),
+            glottal_end_m2: 1e-4,
+            scale: 1.0,
+            kt: 1.1,
+            rho_kg_per_m3: 1.15,
+        };
         Self {
             fs_hz,
             po_pa: 0.0,
             po_steps_pa: (0.0, 0.0),
-            period: AeroPeriod {
-                constricted: false,
-                reached_m2: (0.0, 0.0),
-                substrate_m2: 1.0,
-                velum_m2: (0.0, 0.0),
-                frication_gain: 0.0,
-                frication_corner_hz: 1000.0,
-                aspiration: (0.0, 0.0),
-                glottal_end_m2: 1e-4,
-                scale: 1.0,
-                kt: 1.1,
-                rho_kg_per_m3: 1.15,
-            },
+            period,
+            constants: period.constants(),
             compliance_rate: COMPLIANCE_M3_PER_PA * fs_hz,
             rise: 1.0 - (-1.0 / (NOISE_RISE_S * fs_hz)).exp(),
             frication: NoiseSource::new(),
@@ -265,6 +297,7 @@ impl Aero {
         let s = p.scale;
         self.compliance_rate = COMPLIANCE_M3_PER_PA * s * s * s * self.fs_hz;
         self.period = *p;
+        self.constants = p.constants();
     }
 
     /// One sample `w` (0 exclusive to 1 inclusive) of the way through the period, with the
@@ -281,11 +314,12 @@ impl Aero {
         let excess = (sub * sub - reached * reached).max(0.0).sqrt();
         let speedup = if excess > 1e-3 * sub { sub / excess } else { 1e3 };
         let orifice = reached * speedup;
-        let root2_rho = (2.0 / p.rho_kg_per_m3).sqrt();
+        let k = &self.constants;
+        let root2_rho = k.root2_rho;
         if p.constricted {
             let velum = lerp(p.velum_m2).max(0.0);
             let out = (orifice + velum) * root2_rho;
-            let glottis = ag_m2.max(0.0) * (2.0 / (p.kt * p.rho_kg_per_m3)).sqrt();
+            let glottis = ag_m2.max(0.0) * k.root2_kt_rho;
             // Po carried on in the second order: its last change and that change's change.
             let (step, before) = self.po_steps_pa;
             let start = self.po_pa + 2.0 * step - before;
@@ -298,7 +332,7 @@ impl Aero {
         }
         let po = self.po_pa;
         let bernoulli = po.max(0.0).sqrt() * root2_rho;
-        let s2 = p.scale * p.scale;
+        let s2 = k.s2;
         let frication_pa = if p.constricted && p.frication_gain > 0.0 {
             let v = bernoulli * speedup;
             let target = p.frication_gain * v * v * v * reached.sqrt() * taper(reached / s2);
@@ -318,13 +352,13 @@ impl Aero {
         let aspiration_m3_per_s = if weight > 0.0 {
             // The jet's speed through the glottis, from the flow through it.
             let drop = (ps_pa - po).max(0.0);
-            let v2 = 2.0 * drop / (p.kt * p.rho_kg_per_m3);
+            let v2 = 2.0 * drop / k.kt_rho;
             let target = weight * gains::GLOTTIS * v2 * v2.sqrt() * ag_m2.max(0.0).sqrt();
             let white = self.noise.gaussian();
             let pa = self.aspiration.sample(target, self.rise, white);
             // A pressure source between two sections of impedance ρc/A drives the flow
             // p·A/(2ρc) through them.
-            pa * p.glottal_end_m2 / (2.0 * p.rho_kg_per_m3 * SPEED_OF_SOUND_M_PER_S)
+            pa * p.glottal_end_m2 / k.two_rho_c
         } else {
             0.0
         };
