@@ -88,6 +88,23 @@ impl Envelope {
         }
         smoothstep(self.ramp)
     }
+
+    /// Steps through `level.len()` samples (at most 64), each one's level into `level`;
+    /// returns the samples (bit `i` for sample `i`) on which the note is held after its
+    /// step (attack or sustain). A sustained note stays sustained at level 1.
+    #[inline]
+    pub fn levels(&mut self, level: &mut [f64]) -> u64 {
+        if self.stage == Stage::Sustain {
+            level.fill(1.0);
+            return u64::MAX;
+        }
+        let mut held = 0u64;
+        for (i, l) in level.iter_mut().enumerate() {
+            *l = self.tick();
+            held |= u64::from(matches!(self.stage, Stage::Attack | Stage::Sustain)) << i;
+        }
+        held
+    }
 }
 
 /// `3x² − 2x³`: from 0 to 1 over 0 ≤ x ≤ 1 with zero slope at both ends.

@@ -107,6 +107,14 @@ impl PressureRamp {
     }
 }
 
+/// The swing the regulated seesaw aims for on a sample whose pressure across the glottis
+/// stands `above_pa` above the phonation threshold, at the envelope's `level`, m: in full
+/// while the note is `held`, falling with the level in its release.
+#[inline]
+pub(super) fn aimed_swing_m(above_pa: f64, level: f64, held: bool) -> f64 {
+    target_amplitude_m(above_pa) * if held { 1.0 } else { level }
+}
+
 impl Voice {
     /// The source's inputs for the next `n` samples of the period (at most what is left
     /// of it) into `inputs`, and the breath's factor on each sample's flow into `gain`:
@@ -122,7 +130,8 @@ impl Voice {
         let ps_note = |k: f64| ramp.ps_note(k, ramp.shimmer(k));
         // The regulated seesaw swings in proportion to how far the pressure stands above
         // the phonation threshold, falls silent below it and starts again above.
-        let (mut voiced, mut held) = (0u64, 0u64);
+        let mut voiced = 0u64;
+        let held;
         if self.envelope.stage() == Stage::Sustain {
             // A sustained note stays sustained through a piece: its level is 1.
             for ((ps, swing), &k) in inputs.ps_pa.iter_mut().zip(&mut inputs.swing_m).zip(index) {
@@ -134,17 +143,16 @@ impl Voice {
             }
             held = u64::MAX;
         } else {
-            for (i, ((ps, swing), &k)) in
-                inputs.ps_pa.iter_mut().zip(&mut inputs.swing_m).zip(index).enumerate()
-            {
-                let level = self.envelope.tick();
+            let mut level = [0.0; CONTROL_PERIOD];
+            held = self.envelope.levels(&mut level[..n]);
+            let samples =
+                inputs.ps_pa.iter_mut().zip(&mut inputs.swing_m).zip(index.iter().zip(level));
+            for (i, ((ps, swing), (&k, level))) in samples.enumerate() {
                 let ps_note = ps_note(k);
                 *ps = ps_note * level * level;
                 let above_pa = ps_note - threshold_pa;
-                let is_held = matches!(self.envelope.stage(), Stage::Attack | Stage::Sustain);
-                *swing = target_amplitude_m(above_pa) * if is_held { 1.0 } else { level };
+                *swing = aimed_swing_m(above_pa, level, held >> i & 1 != 0);
                 voiced |= u64::from(above_pa > 0.0) << i;
-                held |= u64::from(is_held) << i;
             }
         }
         let voiced_before = (voiced << 1) | u64::from(self.voiced);

@@ -5,9 +5,9 @@
 
 use super::articulation::Articulator;
 use super::period::Period;
-use super::pressure::{INDEX, PieceInputs, PressureRamp};
-use super::source::{self, SampleDriver, SampleInputs, SourceInputs, VoiceSource};
-use super::{DORMANT_PA, DORMANT_SAMPLES, Envelope, FlowBlock, Stage, Voice};
+use super::pressure::{INDEX, PieceInputs, PressureRamp, aimed_swing_m};
+use super::source::{SampleDriver, SampleInputs, SourceInputs, VoiceSource};
+use super::{DORMANT_PA, DORMANT_SAMPLES, FlowBlock, Voice};
 use crate::monitor::ScopeFrame;
 use crate::period::CONTROL_PERIOD;
 
@@ -171,12 +171,12 @@ impl Voice {
     fn drive_airflow(&mut self, flows: &mut FlowBlock, first: usize, n: usize) -> f64 {
         let ramp = PressureRamp::of(self);
         ramp.breath(self, &mut flows.gain[first..first + n]);
+        let piece = AirflowPiece::of(self, &ramp, n);
         let os = flows.os;
-        let Self { source, envelope, articulator, period, voiced, .. } = self;
+        let Self { source, articulator, period, voiced, .. } = self;
         let mut airflow = Airflow {
-            ramp,
+            piece: &piece,
             period,
-            envelope,
             articulator,
             gain: &flows.gain[first..first + n],
             frication_pa: &mut flows.frication_pa[first..first + n],
@@ -194,12 +194,55 @@ impl Voice {
     }
 }
 
+/// What a consonant's airflow hands the source on each sample of a piece that does not
+/// hang on the oral pressure, worked out for the piece before the source steps through it.
+struct AirflowPiece {
+    /// How far each sample lies through the voice's own period (the airflow's ramps).
+    w: [f64; CONTROL_PERIOD],
+    /// The note's pressure on each sample before the envelope, Pa: Ps at the note's
+    /// velocity with the shimmer that the glottis's spread lets through (a glottis spread
+    /// for a voiceless consonant passes none of it on).
+    ps_note_pa: [f64; CONTROL_PERIOD],
+    /// The envelope's level on each sample.
+    level: [f64; CONTROL_PERIOD],
+    /// The samples (bit `i` for sample `i`) on which the note is held, and those on which
+    /// the glottis is abducted past the area where the folds vibrate.
+    held: u64,
+    abducted: u64,
+}
+
+impl AirflowPiece {
+    /// The next `n` samples of `voice`'s period with the pressure's `ramp`; steps the
+    /// envelope through them.
+    fn of(voice: &mut Voice, ramp: &PressureRamp, n: usize) -> Self {
+        let p = &voice.period;
+        let mut piece = Self {
+            w: [0.0; CONTROL_PERIOD],
+            ps_note_pa: [0.0; CONTROL_PERIOD],
+            level: [0.0; CONTROL_PERIOD],
+            held: 0,
+            abducted: 0,
+        };
+        let (from_m2, to_m2) = p.abduction_m2;
+        let samples = piece.w.iter_mut().zip(&mut piece.ps_note_pa).zip(&INDEX[..n]);
+        for (i, ((w, ps_note), &k)) in samples.enumerate() {
+            *w = ramp.w(k);
+            let abduction_m2 = from_m2 + (to_m2 - from_m2) * *w;
+            let spread = (abduction_m2 / p.voicing_area_m2).min(1.0);
+            let shimmer = ramp.shimmer(k);
+            *ps_note = ramp.ps_note(k, shimmer + (1.0 - shimmer) * spread);
+            piece.abducted |= u64::from(abduction_m2 >= p.voicing_area_m2) << i;
+        }
+        piece.held = voice.envelope.levels(&mut piece.level[..n]);
+        piece
+    }
+}
+
 /// A consonant's airflow handing the source each sample's inputs
 /// ([`Voice::drive_airflow`]).
 struct Airflow<'a> {
-    ramp: PressureRamp,
+    piece: &'a AirflowPiece,
     period: &'a Period,
-    envelope: &'a mut Envelope,
     articulator: &'a mut Articulator,
     /// The breath's factor on each sample's flow, and the frication of each, Pa.
     gain: &'a [f64],
@@ -214,23 +257,16 @@ struct Airflow<'a> {
 
 impl SampleDriver for Airflow<'_> {
     fn inputs(&mut self, source: &mut VoiceSource) -> SampleInputs {
-        let (s, p, ramp) = (self.s, self.period, &self.ramp);
-        let k = INDEX[s];
-        let w = ramp.w(k);
-        let (from_m2, to_m2) = p.abduction_m2;
-        let abduction_m2 = from_m2 + (to_m2 - from_m2) * w;
-        let spread = (abduction_m2 / p.voicing_area_m2).min(1.0);
-        let shimmer = ramp.shimmer(k);
-        let ps_note = ramp.ps_note(k, shimmer + (1.0 - shimmer) * spread);
-        let level = self.envelope.tick();
-        let held = matches!(self.envelope.stage(), Stage::Attack | Stage::Sustain);
+        let (s, p, piece) = (self.s, self.period, self.piece);
+        let (ps_note, level) = (piece.ps_note_pa[s], piece.level[s]);
+        let held = piece.held >> s & 1 != 0;
         let ps_lungs = ps_note * level * level;
-        let air = self.articulator.sample(ps_lungs, source.observe().a2_m2, w);
+        let air = self.articulator.sample(ps_lungs, source.observe().a2_m2, piece.w[s]);
         let ps_pa = (ps_lungs - air.po_pa).max(0.0);
         let share = if ps_lungs > 0.0 { ps_pa / ps_lungs } else { 1.0 };
         let above_pa = ps_note * share - p.threshold_pa;
-        let above_pa = if abduction_m2 >= p.voicing_area_m2 { above_pa.min(0.0) } else { above_pa };
-        let swing_m = source::target_amplitude_m(above_pa) * if held { 1.0 } else { level };
+        let above_pa = if piece.abducted >> s & 1 != 0 { above_pa.min(0.0) } else { above_pa };
+        let swing_m = aimed_swing_m(above_pa, level, held);
         let voiced = above_pa > 0.0;
         // Started again whenever it stands nearly still while the pressure across it is
         // above the threshold: a fold that voiced weakly into a closure would else grow
