@@ -237,10 +237,10 @@ fn through_the_formant_filter_the_womans_stops_voice_at_their_onset_times() {
 
 /// The same for the child.
 #[test]
-#[ignore = "the child's voiced stops through the formant filter voice 31 (B), 30 (D) and \
-            48 ms (G) after their bursts (bound 25; G's burst is found at a restart of voicing \
-            in the closure 20 ms before the release, 28 ms from the release); with the loci \
-            held at the vowel's, B and D voice at 11 and 17 ms"]
+#[ignore = "the child's G through the formant filter voices 48 ms after its burst (bound 25; \
+            B 10, D 20): the burst is found 19 ms before the release, where the lungs' \
+            pressure steps with the shimmer while the fold stands in the closure and the \
+            flow's puffs sound through the walls; from the release G voices at 29 ms"]
 fn through_the_formant_filter_the_childs_stops_voice_at_their_onset_times() {
     sounded_vots_hold(&[VoiceType::CHILD], TractKind::Formant);
 }

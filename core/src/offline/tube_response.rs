@@ -349,7 +349,12 @@ mod tests {
         use crate::tract::{Articulation, Constriction};
         let data = VowelData::builtin().unwrap();
         let m = Articulation {
-            constriction: Some(Constriction { place: 0.985, extent: 0.03, area_m2: 0.0 }),
+            constriction: Some(Constriction {
+                place: 0.985,
+                extent: 0.03,
+                area_m2: 0.0,
+                substrate_m2: 0.0,
+            }),
             velum_m2: 0.4e-4,
             phoneme: None,
         };

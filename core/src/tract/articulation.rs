@@ -33,4 +33,6 @@ pub struct Constriction {
     pub extent: f64,
     /// The narrowest area it reaches, m², already scaled to the voice (0: a closure).
     pub area_m2: f64,
+    /// The vowel's own area over its span, m²: what it narrows from (0 where not known).
+    pub substrate_m2: f64,
 }

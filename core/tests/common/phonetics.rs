@@ -26,6 +26,7 @@ pub fn articulation(p: Phoneme, voice: VoiceType, degree: f64) -> Articulation {
         place,
         extent: t.number(p, "extent_frac").unwrap_or(0.0),
         area_m2: t.number(p, "min_area_cm2").unwrap_or(0.0) * 1e-4 * s2,
+        substrate_m2: 0.0,
     });
     let velum_m2 = t.number(p, "velum_cm2").unwrap_or(0.0) * 1e-4 * s2;
     Articulation { constriction, velum_m2, phoneme: Some((p, degree)) }

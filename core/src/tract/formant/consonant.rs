@@ -4,12 +4,15 @@
 //!
 //! - **Loci.** While a consonant is reached by a degree d, the cascade's F1–F3 and B1–B3
 //!   move from the vowel's towards the consonant's (Klatt's Table III values), linearly in
-//!   Hz as his synthesis by rule moves them, but F1 linearly in its square: the cavity
-//!   behind a narrowing resonates through two inertances in parallel, the opening's
-//!   `ρl/A` and the walls', so that its F1² is the walls' resonance squared plus a
-//!   Helmholtz term proportional to A (Stevens 1998, "Acoustic Phonetics", ch. 3 and 7),
-//!   and the area moves linearly in d (see `voice::articulation`). F1 rises fast as a
-//!   closure opens and falls late as it closes.
+//!   Hz as his synthesis by rule moves them, but F1 as the cavity behind the opening
+//!   resonates: its compliance C = V/(ρc²) against two paths in parallel, the walls'
+//!   inertance and the opening's `ρl/A` in series with the vowel's own beyond it, so that
+//!   F1² is the walls' resonance squared (the locus) plus a Helmholtz term that grows as
+//!   `A/(A + A_sat)` and saturates once the opening's inertance falls below the vowel's
+//!   (Stevens 1998, "Acoustic Phonetics", ch. 3 and 7); the area moves linearly in d
+//!   (see `voice::articulation`). F1 rises fast as a closure opens and falls late as it
+//!   closes, as the tube's first resonance does (within 25% from a fiftieth of the
+//!   vowel's area on, `f1_follows_the_tubes_first_resonance_as_a_closure_opens`).
 //! - **Closure.** Through a constriction of area A the flow divides between the opening's
 //!   acoustic mass `ρl/A` (l its length) and the yielding walls behind it, whose mass
 //!   with the air's compliance `V/(ρc²)` resonates at the closed tract's frequency f_w
@@ -62,12 +65,48 @@ const NEUTRAL: [f64; GAINS] = {
 /// + F5 − F6 − AB`).
 const SIGNS: [f64; 6] = [-1.0, 1.0, -1.0, 1.0, -1.0, -1.0];
 
-/// F1 between the vowel's `vowel_hz` and the consonant's locus `locus_hz` at the degree
-/// `d` (0 to 1) the consonant is reached to, Hz: linear in F1² (see the module docs).
+/// Where a consonant's opening stands, for F1 (see [`first_formant_hz`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) struct Opening {
+    /// Its area over the vowel's there, and the least it narrows to over the vowel's.
+    x: f64,
+    r: f64,
+    /// `l·V/(c²·A_v)`, s²: the opening's length times the cavity behind it, over c² and
+    /// the vowel's area there (infinite where not known).
+    inertance_s2: f64,
+}
+
+impl Opening {
+    /// An opening reached to the degree `d` (0 to 1) whose geometry is not known: F1² moves
+    /// linearly in `d`.
+    pub(super) const fn by_degree(d: f64) -> Self {
+        Self { x: 1.0 - d, r: 0.0, inertance_s2: f64::INFINITY }
+    }
+}
+
+/// F1 between the vowel's `vowel_hz` and the consonant's locus `locus_hz` with the
+/// `opening`, Hz (see the module docs): F1² − f_l² follows `A/(A + A_sat)` from the
+/// least opening to the vowel's, where `A_sat = ρl/M_v` is the area at which the
+/// opening's inertance equals the vowel's own, `M_v = 1/(C·(ω_v² − ω_l²)) − ρl/A_v`
+/// (C = V/(ρc²) the cavity's compliance, A_v the vowel's area at the opening). Where
+/// that has no root (the vowel's F1 at or below the locus, or an opening too long and
+/// narrow for it), F1² moves linearly in the area.
 #[inline]
-pub(super) fn first_formant_hz(vowel_hz: f64, locus_hz: f64, d: f64) -> f64 {
+pub(super) fn first_formant_hz(vowel_hz: f64, locus_hz: f64, opening: Opening) -> f64 {
     let (v2, l2) = (vowel_hz * vowel_hz, locus_hz * locus_hz);
-    (v2 + d * (l2 - v2)).max(0.0).sqrt()
+    let Opening { x, r, inertance_s2 } = opening;
+    let q = inertance_s2 * (core::f64::consts::TAU * core::f64::consts::TAU) * (v2 - l2);
+    let share = if x >= 1.0 {
+        1.0
+    } else if q > 0.0 && q < 1.0 {
+        // A_sat over the vowel's area.
+        let sigma = q / (1.0 - q);
+        let h = |x: f64| x / (x + sigma);
+        (h(x) - h(r)) / (h(1.0) - h(r))
+    } else {
+        (x - r) / (1.0 - r)
+    };
+    (l2 + share * (v2 - l2)).max(0.0).sqrt()
 }
 
 /// The consonant side of a formant filter: its targets, ramps and filters.
@@ -80,8 +119,8 @@ pub(super) struct Consonant {
     length_m: f64,
     /// The far-field gain of a frication source through a constriction, `1/(4πr)`, 1/m.
     radiation_per_m: f64,
-    /// The loci (scaled) and the degree they are reached to, if any.
-    loci: Option<([f64; 6], f64)>,
+    /// The loci (scaled), the degree they are reached to and the opening, if any.
+    loci: Option<([f64; 6], f64, Opening)>,
     /// The gains sounding, their steps per host sample, their targets, and the host
     /// samples left in the ramp.
     gains: [f64; GAINS],
@@ -136,8 +175,9 @@ impl Consonant {
         self.active
     }
 
-    /// The loci scaled to the voice and the degree they are reached to, if any.
-    pub(super) fn loci(&self) -> Option<&([f64; 6], f64)> {
+    /// The loci scaled to the voice, the degree they are reached to and the opening, if
+    /// any.
+    pub(super) fn loci(&self) -> Option<&([f64; 6], f64, Opening)> {
         self.loci.as_ref()
     }
 
@@ -188,18 +228,19 @@ impl Consonant {
     /// F5. Returns whether the loci changed (the cascade is then to be set again).
     pub(super) fn set(&mut self, a: &Articulation, higher_hz: [f64; 2]) -> bool {
         let phoneme = a.phoneme.filter(|(_, d)| d.is_finite());
-        let loci = phoneme.and_then(|(p, d)| {
-            let l = self.table.phonemes[p.index()].loci_hz?;
-            let s = self.scale;
-            let scaled = [l[0] * s, l[1] * s, l[2] * s, l[3], l[4], l[5]];
-            (d > 0.0).then_some((scaled, d.min(1.0)))
-        });
-        let loci_changed = loci != self.loci;
-        self.loci = loci;
         let velum_m2 = if a.velum_m2.is_finite() { a.velum_m2.max(0.0) } else { 0.0 };
         let constriction = a.constriction.filter(|c| {
             [c.place, c.extent, c.area_m2].iter().all(|x| x.is_finite()) && c.area_m2 >= 0.0
         });
+        let loci = phoneme.and_then(|(p, d)| {
+            let l = self.table.phonemes[p.index()].loci_hz?;
+            let s = self.scale;
+            let scaled = [l[0] * s, l[1] * s, l[2] * s, l[3], l[4], l[5]];
+            let d = d.min(1.0);
+            (d > 0.0).then(|| (scaled, d, self.opening(constriction.as_ref(), d)))
+        });
+        let loci_changed = loci != self.loci;
+        self.loci = loci;
         let mut targets = NEUTRAL;
         if let Some(c) = constriction {
             let length_m = (c.extent * self.length_m).max(MIN_CONSTRICTION_LENGTH_M);
@@ -231,6 +272,23 @@ impl Consonant {
         }
         self.ramp_to(targets);
         loci_changed
+    }
+
+    /// The opening of constriction `c` reached to the degree `d` (see [`first_formant_hz`]):
+    /// its area over the vowel's and the least it narrows to over the vowel's (its area
+    /// moves linearly in `d` between the two), and `l·V/(c²·A_v)` with the cavity from the
+    /// glottis to its place taken as the tract's mean volume times the place (the filter
+    /// has no area function of its own).
+    fn opening(&self, c: Option<&Constriction>, d: f64) -> Opening {
+        let Some(c) = c.filter(|c| c.substrate_m2.is_finite() && c.substrate_m2 > 0.0) else {
+            return Opening::by_degree(d);
+        };
+        let x = (c.area_m2 / c.substrate_m2).min(1.0);
+        let r = (1.0 - (1.0 - x) / d).clamp(0.0, x);
+        let length_m = (c.extent * self.length_m).max(MIN_CONSTRICTION_LENGTH_M);
+        let cavity_m3 = self.table.tract_volume_m3 / self.scale.powi(3) * c.place.clamp(0.0, 1.0);
+        let c2 = DEFAULT_SPEED_OF_SOUND_M_PER_S * DEFAULT_SPEED_OF_SOUND_M_PER_S;
+        Opening { x, r, inertance_s2: length_m * cavity_m3 / (c2 * c.substrate_m2) }
     }
 
     /// `A_w = l·V·(2πf_w/c)²` for a constriction `length_m` long, m² (see the module).
@@ -378,7 +436,12 @@ mod tests {
         let walls_cm2 = c.walls_area_m2(0.03 * 0.17) * 1e4;
         assert!((walls_cm2 - 0.023).abs() < 0.001, "{walls_cm2}");
         let s = |area_m2| Articulation {
-            constriction: Some(Constriction { place: 0.87, extent: 0.03, area_m2 }),
+            constriction: Some(Constriction {
+                place: 0.87,
+                extent: 0.03,
+                area_m2,
+                substrate_m2: 0.0,
+            }),
             velum_m2: 0.0,
             phoneme: Some((Phoneme::S, 1.0)),
         };
@@ -396,15 +459,69 @@ mod tests {
 
     #[test]
     fn f1_moves_in_its_square_from_the_vowel_to_the_locus() {
-        assert_eq!(first_formant_hz(850.0, 200.0, 0.0), 850.0);
-        assert_eq!(first_formant_hz(850.0, 200.0, 1.0), 200.0);
+        let f1 = |v, l, d| first_formant_hz(v, l, Opening::by_degree(d));
+        assert_eq!(f1(850.0, 200.0, 0.0), 850.0);
+        assert_eq!(f1(850.0, 200.0, 1.0), 200.0);
         // Half open: F1² halfway, above the halfway frequency (525 Hz).
-        let half = first_formant_hz(850.0, 200.0, 0.5);
+        let half = f1(850.0, 200.0, 0.5);
         assert!((half * half - 0.5 * (850.0f64.powi(2) + 200.0f64.powi(2))).abs() < 1e-6);
         assert!(half > 600.0, "{half}");
         // And the other way for a locus above the vowel's F1.
-        let up = first_formant_hz(300.0, 700.0, 0.5);
+        let up = f1(300.0, 700.0, 0.5);
         assert!((500.0..700.0).contains(&up), "{up}");
+    }
+
+    /// As a closure opens, the law's F1 follows the tube's first resonance (the same
+    /// opening over the same vowel, with the tube's rigid walls: a locus of 0 Hz): within
+    /// 25% from a fiftieth of the vowel's area on, and nearer than F1² linear in the area
+    /// (the law with an opening whose inertance is not known) at every opening, for a
+    /// labial, an alveolar and a velar closure on /ɑ/, /æ/ and /ɛ/.
+    #[test]
+    fn f1_follows_the_tubes_first_resonance_as_a_closure_opens() {
+        use crate::tract::{Tube, TubeParams};
+        use crate::vowel::{Vowel, VowelData};
+        let data = VowelData::builtin().unwrap();
+        let c2 = DEFAULT_SPEED_OF_SOUND_M_PER_S * DEFAULT_SPEED_OF_SOUND_M_PER_S;
+        let (mut worst, mut worst_linear) = (0.0f64, 0.0f64);
+        for (place, extent) in [(0.985, 0.03), (0.88, 0.03), (0.68, 0.09)] {
+            for vowel in [Vowel::Aa, Vowel::Ae, Vowel::Eh] {
+                let shape = data.area_function(vowel);
+                let substrate_m2 = shape.mean_area_m2(place - extent / 2.0, place + extent / 2.0);
+                let behind = (place * shape.areas_m2.len() as f64) as usize;
+                let cavity_m3 =
+                    shape.areas_m2[..behind].iter().sum::<f64>() * shape.section_length_m;
+                let length_m = extent * shape.length_m();
+                let tube_f1 = |x: f64| {
+                    let mut tube = Tube::new(48_000.0, TubeParams::default(), shape).unwrap();
+                    let area_m2 = x * substrate_m2;
+                    tube.set_articulation(&Articulation {
+                        constriction: Some(Constriction { place, extent, area_m2, substrate_m2 }),
+                        velum_m2: 0.0,
+                        phoneme: None,
+                    });
+                    tube.render(&[0.0; 4096], &mut [0.0; 4096]);
+                    tube.resonances_hz(4000.0)[0]
+                };
+                let vowel_hz = tube_f1(1.0);
+                let inertance_s2 = length_m * cavity_m3 / (c2 * substrate_m2);
+                for x in [0.02, 0.05, 0.1, 0.2, 0.4, 0.7] {
+                    let tube = tube_f1(x);
+                    let law = first_formant_hz(vowel_hz, 0.0, Opening { x, r: 0.0, inertance_s2 });
+                    let linear = first_formant_hz(vowel_hz, 0.0, Opening::by_degree(1.0 - x));
+                    let (off, off_linear) = ((law / tube - 1.0).abs(), (linear / tube - 1.0).abs());
+                    assert!(
+                        off < 0.25 && off < off_linear,
+                        "{vowel} {place} {x}: {tube} {law} {linear}"
+                    );
+                    (worst, worst_linear) = (worst.max(off), worst_linear.max(off_linear));
+                }
+            }
+        }
+        println!(
+            "F1 against the tube's: within {:.0}% (F1² linear in the area: {:.0}%)",
+            worst * 100.0,
+            worst_linear * 100.0
+        );
     }
 
     #[test]
@@ -416,7 +533,12 @@ mod tests {
         assert!(!c.set(&vowel, [3500.0, 4500.0]));
         assert!(!c.active());
         let m = Articulation {
-            constriction: Some(Constriction { place: 0.985, extent: 0.03, area_m2: 0.0 }),
+            constriction: Some(Constriction {
+                place: 0.985,
+                extent: 0.03,
+                area_m2: 0.0,
+                substrate_m2: 0.0,
+            }),
             velum_m2: 0.4e-4,
             phoneme: Some((Phoneme::M, 1.0)),
         };

@@ -460,12 +460,13 @@ impl FormantFilter {
 
     fn update(&mut self) {
         let rate_hz = self.internal_rate_hz();
-        if let Some(&(loci, d)) = self.consonant.loci() {
-            // F1–F3 and B1–B3 towards the consonant's: F1 in its square, the rest in Hz.
+        if let Some(&(loci, d, opening)) = self.consonant.loci() {
+            // F1–F3 and B1–B3 towards the consonant's: F1 as the cavity behind the opening
+            // resonates (`consonant::first_formant_hz`), the rest in Hz.
             for i in 0..RESONATORS {
                 let (f, b) = if i < 3 {
                     let f = if i == 0 {
-                        consonant::first_formant_hz(self.freq[0], loci[0], d)
+                        consonant::first_formant_hz(self.freq[0], loci[0], opening)
                     } else {
                         self.freq[i] + d * (loci[i] - self.freq[i])
                     };

@@ -243,7 +243,7 @@ mod tests {
         for n in [40, 46, 53, 90] {
             for frac in [0.0, 0.3, 0.9] {
                 let g = Grid { n, frac };
-                let c = Constriction { place: 0.88, extent: 0.03, area_m2: 0.0 };
+                let c = Constriction { place: 0.88, extent: 0.03, area_m2: 0.0, substrate_m2: 0.0 };
                 let lip = superpose(&c, None, g, &substrate, 3e-4, &mut out);
                 let narrowest = out[..n].iter().copied().fold(f64::MAX, f64::min);
                 assert!(narrowest < 3.0 * CLOSURE_FLOOR_M2, "{n} {frac}: {narrowest:e}");
@@ -255,7 +255,7 @@ mod tests {
             }
         }
         // A bilabial closure closes the lips too.
-        let c = Constriction { place: 0.985, extent: 0.03, area_m2: 0.0 };
+        let c = Constriction { place: 0.985, extent: 0.03, area_m2: 0.0, substrate_m2: 0.0 };
         let lip = superpose(&c, None, grid(), &substrate, 3e-4, &mut out);
         assert!(lip < 2.0 * CLOSURE_FLOOR_M2, "{lip:e}");
     }
@@ -264,7 +264,9 @@ mod tests {
     /// constriction, /p/ and /f/ in theirs.
     #[test]
     fn the_noise_enters_where_the_jet_ends() {
-        let at = |place, extent| noise_place(&Constriction { place, extent, area_m2: 1e-5 });
+        let at = |place, extent| {
+            noise_place(&Constriction { place, extent, area_m2: 1e-5, substrate_m2: 0.0 })
+        };
         assert_eq!(at(0.91, 0.03), (TEETH_FRAC, false));
         assert_eq!(at(0.82, 0.06), (TEETH_FRAC, false));
         assert_eq!(at(0.88, 0.03), (TEETH_FRAC, false));
@@ -272,7 +274,7 @@ mod tests {
         assert!((k - 0.725).abs() < 1e-12 && downstream);
         assert_eq!(at(0.985, 0.03), (0.985, false));
         assert_eq!(at(0.95, 0.03), (0.95, false));
-        let k = Constriction { place: 0.68, extent: 0.09, area_m2: 1e-5 };
+        let k = Constriction { place: 0.68, extent: 0.09, area_m2: 1e-5, substrate_m2: 0.0 };
         let site = NoiseSite::of(&k, grid(), &[1e-4; 64], 400.0);
         let g = grid();
         let x = (site.junction as f64 + g.frac) / (g.n as f64 + g.frac);

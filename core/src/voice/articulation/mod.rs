@@ -398,8 +398,12 @@ impl Articulator {
             let to = o.place + 0.5 * o.extent;
             let sub = substrate_area_m2(tract, substrate, from, to);
             let reached = (sub + (o.area_m2 - sub) * o.degree).max(0.0);
-            articulation.constriction =
-                Some(Constriction { place: o.place, extent: o.extent, area_m2: reached });
+            articulation.constriction = Some(Constriction {
+                place: o.place,
+                extent: o.extent,
+                area_m2: reached,
+                substrate_m2: sub,
+            });
             articulation.phoneme = Some((o.phoneme, o.degree.min(1.0)));
             let start = if self.aero_on { self.reached_m2 } else { reached };
             self.reached_m2 = reached;
