@@ -87,6 +87,16 @@ impl Simd {
         }
     }
 
+    /// Runs `f` out of line, compiled for this path's instructions (see
+    /// [`Lanes::out_of_line`]).
+    #[inline]
+    pub fn out_of_line<R, F: FnOnce() -> R>(self, f: F) -> R {
+        match self {
+            Self::Baseline => BaselineLanes.out_of_line(f),
+            Self::Avx2Fma(token) => Avx2FmaLanes(token).out_of_line(f),
+        }
+    }
+
     /// Runs `kernel` on this path: on [`Simd::Avx2Fma`] compiled for AVX2 and FMA, so
     /// that the [`Lanes`]' loops inline into it. Its [`Kernel::run`] should be
     /// `#[inline(always)]`, or it runs with the baseline's instructions around the loops.
@@ -137,6 +147,11 @@ pub trait Lanes: Copy {
     /// `x[i] += dx[i]` and `y[i] += dy[i]` over the shortest of the four slices, in one
     /// loop: the same sums on both paths.
     fn add_assign_pair(self, x: (&mut [f32], &[f32]), y: (&mut [f32], &[f32]));
+    /// Runs `f` out of line, compiled for this path's instructions: work a kernel does
+    /// once in a while (a gliding shape's period), whose loops then run in this path's
+    /// lanes, apart from the kernel's registers. Plain code, without explicit fused
+    /// multiply-adds, computes the same values on both paths.
+    fn out_of_line<R, F: FnOnce() -> R>(self, f: F) -> R;
 }
 
 /// The baseline's lanes.
@@ -161,6 +176,11 @@ impl Lanes for BaselineLanes {
     #[inline(always)]
     fn add_assign_pair(self, x: (&mut [f32], &[f32]), y: (&mut [f32], &[f32])) {
         add_pair_from(0, x, y);
+    }
+
+    #[inline(always)]
+    fn out_of_line<R, F: FnOnce() -> R>(self, f: F) -> R {
+        call_baseline(f)
     }
 }
 
@@ -198,6 +218,34 @@ impl Lanes for Avx2FmaLanes {
         #[cfg(not(target_arch = "x86_64"))]
         add_pair_from(0, x, y);
     }
+
+    #[inline(always)]
+    fn out_of_line<R, F: FnOnce() -> R>(self, f: F) -> R {
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: as in `scatter_in_place`.
+        unsafe {
+            call_avx2_fma(f)
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        call_baseline(f)
+    }
+}
+
+/// [`Lanes::out_of_line`] on the baseline.
+#[inline(never)]
+fn call_baseline<R, F: FnOnce() -> R>(f: F) -> R {
+    f()
+}
+
+/// [`Lanes::out_of_line`] with AVX2 and FMA.
+///
+/// # Safety
+/// The CPU must have AVX2 and FMA.
+#[cfg(target_arch = "x86_64")]
+#[inline(never)]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn call_avx2_fma<R, F: FnOnce() -> R>(f: F) -> R {
+    f()
 }
 
 /// [`Simd::scatter_in_place`] as a kernel.

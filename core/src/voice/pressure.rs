@@ -99,6 +99,12 @@ impl PressureRamp {
         ps_full * self.velocity_scale * shimmer
     }
 
+    /// [`ps_note`](Self::ps_note) of a piece whose Ps stands.
+    #[inline]
+    fn ps_standing(&self, shimmer: f64) -> f64 {
+        self.ps.1 * self.velocity_scale * shimmer
+    }
+
     /// The breath's factor on each sample's flow into `gain` (the voice's aspiration at
     /// the period's glottal length).
     pub(super) fn breath(&self, voice: &mut Voice, gain: &mut [f64]) {
@@ -133,10 +139,13 @@ impl Voice {
         let mut voiced = 0u64;
         let held;
         if self.envelope.stage() == Stage::Sustain {
-            // A sustained note stays sustained through a piece: its level is 1.
-            for ((ps, swing), &k) in inputs.ps_pa.iter_mut().zip(&mut inputs.swing_m).zip(index) {
-                *ps = ps_note(k);
-                *swing = target_amplitude_m(*ps - threshold_pa);
+            // A sustained note stays sustained through a piece: its level is 1. Its loop
+            // is taken apart for a Ps that stands, so that it runs in lanes whatever the
+            // compiler makes of the rest of the function.
+            if ramp.ps_moves {
+                sustained(inputs, index, threshold_pa, ps_note);
+            } else {
+                sustained(inputs, index, threshold_pa, |k| ramp.ps_standing(ramp.shimmer(k)));
             }
             for (i, &ps) in inputs.ps_pa[..n].iter().enumerate() {
                 voiced |= u64::from(ps - threshold_pa > 0.0) << i;
@@ -161,5 +170,20 @@ impl Voice {
             self.voiced = voiced & (1 << (n - 1)) != 0;
         }
         ramp.breath(self, &mut gain[..n]);
+    }
+}
+
+/// A sustained piece's pressure and swing on each sample, from `ps_note` of each sample's
+/// place `index`.
+#[inline(always)]
+fn sustained(
+    inputs: &mut PieceInputs,
+    index: &[f64],
+    threshold_pa: f64,
+    ps_note: impl Fn(f64) -> f64,
+) {
+    for ((ps, swing), &k) in inputs.ps_pa.iter_mut().zip(&mut inputs.swing_m).zip(index) {
+        *ps = ps_note(k);
+        *swing = target_amplitude_m(*ps - threshold_pa);
     }
 }

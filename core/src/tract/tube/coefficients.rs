@@ -30,7 +30,7 @@ pub(super) fn junction(a: f64, b: f64, g: f64) -> (f64, f64) {
 /// and one square root per junction, and every slice cut to one length first so that the
 /// loop runs in lanes: a gliding shape recomputes the junctions on every glide period.
 /// (An AVX2 build of this loop measured slower than the baseline one.)
-#[inline]
+#[inline(always)]
 pub(super) fn junctions(areas: &[f32], g: f32, k: &mut [f32], t: &mut [f32]) {
     let m = areas.len() - 1;
     let (left, right) = (&areas[..m], &areas[1..=m]);

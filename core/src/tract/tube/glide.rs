@@ -69,6 +69,7 @@ impl Glide {
 
     /// The targets: the layout's two shapes mixed at the morph position; and the areas
     /// start towards them.
+    #[inline(always)]
     pub fn aim(&mut self, layout: &Layout) {
         let x = self.morph;
         let [a, b] = layout.laid();
@@ -89,6 +90,7 @@ impl Glide {
 
     /// Moves the first `n` areas one glide period towards their targets; whether any is
     /// still on its way.
+    #[inline(always)]
     pub fn period(&mut self, n: usize) -> bool {
         let b = self.beta_period;
         let mut moving = false;

@@ -96,6 +96,7 @@ impl LogShape {
     /// `moved_sections_are_the_laid_ones` of the tube), at about a third of the cost. A
     /// tube laid afresh, as the tuner lays it, keeps `lay`, so that the tuned table's
     /// digits depend on nothing else.
+    #[inline(always)]
     fn lay_moved(&self, grid: Grid, sections: &mut [f64]) {
         let Grid { n, frac } = grid;
         let (logs, sums) = (&self.logs[..], &self.sums[..]);
@@ -106,17 +107,20 @@ impl LogShape {
         let per_section = logs.len() as f64 / (n as f64 + frac);
         let inv_span = 1.0 / per_section;
         let sections = &mut sections[..n];
+        let sums = &sums[..=last];
         // The integral of the logarithms from the shape's start to `p` points (0…len):
-        // the running sum up to the point `p` falls in, and that point's share.
-        let log_integral = |p: f64| {
-            let i = (p.max(0.0) as usize).min(last);
-            sums.get(i).copied().unwrap_or(0.0) + (p - i as f64) * logs[i]
-        };
+        // the running sum up to the point `p` falls in, `⌊p⌋` at most the last, and that
+        // point's share. The ends rise from section to section, so the point is found by
+        // walking on from the last one (and counted in floating point too, exactly).
+        let (mut point, mut at) = (0usize, 0.0f64);
         // Section 0 is `1 + frac` sections long.
         let mut below = 0.0;
         for (i, section) in sections.iter_mut().enumerate() {
             let p = (i as f64 + 1.0 + frac) * per_section;
-            let up_to = log_integral(p);
+            while point < last && at + 1.0 <= p {
+                (point, at) = (point + 1, at + 1.0);
+            }
+            let up_to = sums[point] + (p - at) * logs[point];
             *section = if i == 0 { up_to / p } else { (up_to - below) * inv_span };
             below = up_to;
         }
@@ -193,6 +197,7 @@ impl Layout {
     /// Lays both shapes over the grid: by exact integrals, or, for a sounding tube that
     /// follows a moving length (`moving`), by the running sums
     /// ([`LogShape::lay_moved`]).
+    #[inline(always)]
     pub fn lay(&mut self, moving: bool) {
         let grid = self.grid;
         let n = grid.n;

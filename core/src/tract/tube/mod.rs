@@ -175,6 +175,7 @@ impl Tube {
     /// change by more than [`MAX_MOVE_SECTIONS`]: such a change is a jump
     /// ([`set_tract_length_cm`](Self::set_tract_length_cm)) or a crossfade, not a move.
     /// Never allocates.
+    #[inline(never)]
     pub fn move_tract_length_cm(&mut self, cm: f64) -> Result<bool, TractError> {
         check_length(cm)?;
         let grid = self.shape.grid_for(cm);
@@ -190,7 +191,11 @@ impl Tube {
         }
         self.shape.params.tract_length_cm = cm;
         let coupled = self.coupled();
-        self.shape.moved(&mut self.coefficients, coupled, grid, resized);
+        let Self { shape, coefficients, simd, .. } = self;
+        simd.out_of_line(
+            #[inline(always)]
+            || shape.moved(coefficients, coupled, grid, resized),
+        );
         Ok(true)
     }
 
@@ -246,7 +251,7 @@ impl Tube {
     pub fn set_morph_position(&mut self, x: f64) {
         let shape = &mut self.shape;
         shape.glide.set_morph(x);
-        shape.glide.aim(&shape.layout);
+        self.simd.out_of_line(|| shape.glide.aim(&shape.layout));
     }
 
     /// Takes the articulation of the control period beginning (see [`Articulation`]): the

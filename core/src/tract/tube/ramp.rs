@@ -69,6 +69,7 @@ impl CoefficientRamp {
     /// The junctions' coefficients at the end of the next period (or of an immediate
     /// update): those of the sections `areas`, section 0 sounding with `first_area_m2`,
     /// with the per-step loss gain `g`.
+    #[inline(always)]
     pub(super) fn aim(&mut self, areas: &[f64], first_area_m2: f64, g: f64) {
         let n = areas.len();
         for (a32, &a) in self.areas_f32[..n].iter_mut().zip(areas) {
@@ -100,6 +101,7 @@ impl CoefficientRamp {
 
     /// Starts the ramp of the junctions `1..n` and the ends of `c` to the targets and
     /// `ends_end` over [`GLIDE_PERIOD`] host samples.
+    #[inline(always)]
     pub(super) fn start(&mut self, c: &Coefficients, n: usize, ends_end: EndCoefficients) {
         let (k, t) = (&c.k, &c.t);
         let steps = GLIDE_PERIOD as f32;

@@ -114,6 +114,7 @@ impl Shape {
 
     /// The shapes laid anew over the present sections, to glide to: exactly, or for a
     /// sounding tube that follows a moving length (`moving`) by the running sums.
+    #[inline(always)]
     pub fn relay(&mut self, c: &mut Coefficients, coupled: bool, moving: bool) {
         self.set_loss_gain(c, coupled);
         self.layout.lay(moving);
@@ -123,6 +124,7 @@ impl Shape {
 
     /// A move of the length to `grid` (a section added or dropped already, when it
     /// `resized` the grid): the shapes are laid anew now or within a few moves.
+    #[inline(always)]
     pub fn moved(&mut self, c: &mut Coefficients, coupled: bool, grid: Grid, resized: bool) {
         self.layout.set_grid(grid);
         if self.relays.moved(resized) {
@@ -174,15 +176,16 @@ impl Shape {
     #[inline(always)]
     pub fn step<L: Lanes>(&mut self, c: &mut Coefficients, coupled: bool, lanes: L) {
         if !self.ramping {
-            self.glide_period(c, coupled);
+            lanes.out_of_line(|| self.glide_period(c, coupled));
         }
         self.ramp.advance(c, self.layout.n(), lanes);
         self.ramping = self.ramp.is_running();
     }
 
     /// Moves the areas one glide period towards their targets and starts the
-    /// coefficients' ramp to them.
-    #[inline(never)]
+    /// coefficients' ramp to them. Inline into [`Lanes::out_of_line`], with what it calls
+    /// once a period, so that their loops run in the kernel's lanes.
+    #[inline(always)]
     fn glide_period(&mut self, c: &mut Coefficients, coupled: bool) {
         if self.relays.period() {
             self.relay(c, coupled, true);
@@ -196,6 +199,7 @@ impl Shape {
 
     /// The coefficients of the present areas: the junctions' into the ramp's targets,
     /// the ends' returned. (`view` computes the junctions' in f64.)
+    #[inline(always)]
     fn aim_coefficients(&mut self, c: &mut Coefficients) -> EndCoefficients {
         let grid = self.layout.grid();
         let n = grid.n;
