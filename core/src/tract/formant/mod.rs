@@ -19,10 +19,11 @@ mod resonator;
 use super::radiation::{Differentiator, Radiation};
 use super::{Articulation, SMOOTHING_TIME_S, TractError, check_rate, smoothing_coefficient};
 use crate::dsp::Decimator;
+use crate::period::CONTROL_PERIOD;
 use crate::voice_type::VoiceType;
 use crate::vowel::FormantTarget;
 use consonant::Consonant;
-use resonator::Resonator;
+use resonator::{Resonator, Tuning};
 
 /// The formant filter runs at the smallest integer multiple of the host rate of at least
 /// this rate, Hz: at the host rate from 8 kHz up, and at 8 to 16 kHz below it (8.64 kHz,
@@ -90,6 +91,10 @@ pub struct FormantFilter {
     u_prev: f64,
     /// Down to the host rate, if `factor` > 1.
     decimator: Option<Decimator>,
+    /// The formants' glide per host sample and per glide period of [`CONTROL_PERIOD`]
+    /// host samples (a one-pole of time constant [`SMOOTHING_TIME_S`], stepped once a
+    /// period).
+    beta_sample: f64,
     beta: f64,
     freq: [f64; RESONATORS],
     bw: [f64; RESONATORS],
@@ -99,7 +104,17 @@ pub struct FormantFilter {
     /// voice sets the morph on every sample while it moves, between the same two vowels.
     morph_ends: [FormantTarget; 2],
     log_ends: [[f64; 6]; 2],
+    /// The formants glide or their resonators ramp (the tick's one test), and the
+    /// formants are still on their way after the present glide period.
     gliding: bool,
+    formants_moving: bool,
+    /// The resonators' tunings now and at the end of the glide period, and what they
+    /// approach on the way (see [`glide`](Self::glide)); the host samples left in the
+    /// period's ramp (0: none runs).
+    tuning: [Tuning; RESONATORS],
+    tuning_end: [Tuning; RESONATORS],
+    tuning_asymptote: [Tuning; RESONATORS],
+    ramp_left: usize,
     resonators: [Resonator; RESONATORS],
     radiate: Differentiator,
     /// The consonant the articulation sets: the loci, the closure, the nose and the
@@ -137,7 +152,8 @@ impl FormantFilter {
             factor,
             u_prev: 0.0,
             decimator: (factor > 1).then(|| Decimator::new(factor)),
-            beta: smoothing_coefficient(SMOOTHING_TIME_S, fs_hz),
+            beta_sample: smoothing_coefficient(SMOOTHING_TIME_S, fs_hz),
+            beta: glide_coefficient(fs_hz),
             freq: [0.0; RESONATORS],
             bw: [0.0; RESONATORS],
             target_freq: [0.0; RESONATORS],
@@ -145,6 +161,11 @@ impl FormantFilter {
             morph_ends: [*target; 2],
             log_ends: [log_formants(target); 2],
             gliding: false,
+            formants_moving: false,
+            tuning: [(0.0, 0.0); RESONATORS],
+            tuning_end: [(0.0, 0.0); RESONATORS],
+            tuning_asymptote: [(0.0, 0.0); RESONATORS],
+            ramp_left: 0,
             resonators: [Resonator::default(); RESONATORS],
             radiate: Differentiator::new(params.radiation, rate_hz),
             consonant: Box::new(Consonant::new(
@@ -205,7 +226,9 @@ impl FormantFilter {
             self.decimator = (factor > 1).then(|| Decimator::new(factor));
         }
         self.fs_hz = fs_hz;
-        self.beta = smoothing_coefficient(SMOOTHING_TIME_S, fs_hz);
+        self.beta_sample = smoothing_coefficient(SMOOTHING_TIME_S, fs_hz);
+        self.beta = glide_coefficient(fs_hz);
+        self.ramp_left = 0;
         self.radiate = Differentiator::new(self.params.radiation, self.internal_rate_hz());
         self.consonant.set_rate(self.internal_rate_hz());
         self.update();
@@ -294,6 +317,7 @@ impl FormantFilter {
         self.freq = self.target_freq;
         self.bw = self.target_bw;
         self.gliding = false;
+        self.ramp_left = 0;
         self.update();
     }
 
@@ -438,7 +462,36 @@ impl FormantFilter {
         radiate.tick(y)
     }
 
+    /// One host sample of the glide: at a glide period's start the formants move one
+    /// period towards their targets and the resonators' tunings aim at theirs; each
+    /// sample the tunings take the one-pole's step of the formants' glide towards the
+    /// asymptote that lands them on the period's end on its last sample, so that they
+    /// follow the formants' curve within the period, not a straight line. Recomputing
+    /// every resonator (a tangent each) on every sample was most of what a moving vowel
+    /// cost.
+    #[inline]
     fn glide(&mut self) {
+        if self.ramp_left == 0 {
+            self.glide_period();
+        }
+        self.ramp_left -= 1;
+        if self.ramp_left == 0 {
+            self.tuning = self.tuning_end;
+            self.gliding = self.formants_moving;
+        } else {
+            let b = self.beta_sample;
+            for (t, a) in self.tuning.iter_mut().zip(&self.tuning_asymptote) {
+                *t = (t.0 + b * (a.0 - t.0), t.1 + b * (a.1 - t.1));
+            }
+        }
+        for (r, &t) in self.resonators.iter_mut().zip(&self.tuning) {
+            r.tune(t);
+        }
+    }
+
+    /// The start of a glide period: the formants one period on, and the ramp to their
+    /// tunings.
+    fn glide_period(&mut self) {
         let b = self.beta;
         let mut moving = false;
         for i in 0..RESONATORS {
@@ -454,12 +507,42 @@ impl FormantFilter {
                 }
             }
         }
-        self.gliding = moving;
-        self.update();
+        self.formants_moving = moving;
+        self.tuning_end = self.tunings();
+        self.ramp_left = CONTROL_PERIOD;
+        self.aim_ramp();
     }
 
+    /// The asymptote that the one-pole's steps from the tunings now reach the period's
+    /// end on in the samples left, `L`: `(end − now·q^L)/(1 − q^L)`, `q = 1 − β`.
+    fn aim_ramp(&mut self) {
+        let q_left = (1.0 - self.beta_sample).powi(self.ramp_left as i32);
+        let inv = 1.0 / (1.0 - q_left);
+        let asymptote = |now: f64, end: f64| (end - now * q_left) * inv;
+        let tunings = self.tuning_asymptote.iter_mut().zip(&self.tuning).zip(&self.tuning_end);
+        for ((a, t), e) in tunings {
+            *a = (asymptote(t.0, e.0), asymptote(t.1, e.1));
+        }
+    }
+
+    /// The resonators for the present formants and the articulation's loci: at once, or,
+    /// while a glide period's ramp runs, as the end it ramps to over the samples left.
     fn update(&mut self) {
+        self.tuning_end = self.tunings();
+        if self.ramp_left > 0 {
+            self.aim_ramp();
+            return;
+        }
+        self.tuning = self.tuning_end;
+        for (r, &t) in self.resonators.iter_mut().zip(&self.tuning) {
+            r.tune(t);
+        }
+    }
+
+    /// The resonators' tunings for the present formants and the articulation's loci.
+    fn tunings(&self) -> [Tuning; RESONATORS] {
         let rate_hz = self.internal_rate_hz();
+        let mut tunings = [(0.0, 0.0); RESONATORS];
         if let Some(&(loci, d, opening)) = self.consonant.loci() {
             // F1–F3 and B1–B3 towards the consonant's: F1 as the cavity behind the opening
             // resonates (`consonant::first_formant_hz`), the rest in Hz.
@@ -474,14 +557,21 @@ impl FormantFilter {
                 } else {
                     (self.freq[i], self.bw[i])
                 };
-                self.resonators[i].set(f, b, rate_hz);
+                tunings[i] = Resonator::tuning(f, b, rate_hz);
             }
-            return;
+            return tunings;
         }
-        for i in 0..RESONATORS {
-            self.resonators[i].set(self.freq[i], self.bw[i], rate_hz);
+        for (i, t) in tunings.iter_mut().enumerate() {
+            *t = Resonator::tuning(self.freq[i], self.bw[i], rate_hz);
         }
+        tunings
     }
+}
+
+/// The formants' glide per glide period at the host rate `fs_hz`: the one-pole of time
+/// constant [`SMOOTHING_TIME_S`] over [`CONTROL_PERIOD`] samples, `1 − (1 − β)^P`.
+fn glide_coefficient(fs_hz: f64) -> f64 {
+    smoothing_coefficient(SMOOTHING_TIME_S, fs_hz / CONTROL_PERIOD as f64)
 }
 
 /// The internal rate's factor at the host rate `fs_hz` (see [`MIN_FORMANT_RATE_HZ`]).
@@ -494,6 +584,42 @@ fn internal_factor(fs_hz: f64) -> usize {
 mod tests {
     use super::*;
     use crate::vowel::{Speaker, Vowel, VowelData};
+
+    /// A glide from /ɑ/ to /i/ through the formant filter: on every sample the resonators'
+    /// tunings lie within 0.1% of those of the formants a one-pole per sample gives (the
+    /// glide stepped once a period, the tunings ramped along its curve in between; a
+    /// formant's just-noticeable difference is 3–5%, Flanagan 1955, JASA 27:613), and on
+    /// each period's last sample within 10⁻¹⁰ of them.
+    #[test]
+    fn the_glide_follows_the_formants_one_pole_on_every_sample() {
+        let d = VowelData::builtin().unwrap();
+        let (from, to) = (d.formants(Vowel::Aa), d.formants(Vowel::Iy));
+        for fs in [44_100.0, 48_000.0, 96_000.0] {
+            let mut f = FormantFilter::new(fs, FormantParams::default(), from).unwrap();
+            f.set_target(to);
+            let beta = smoothing_coefficient(SMOOTHING_TIME_S, fs);
+            let (mut freq, mut bw) = (f.freq, f.bw);
+            let (mut worst, mut worst_end) = (0.0f64, 0.0f64);
+            for n in 1..=(0.1 * fs) as usize {
+                f.tick(0.0);
+                for i in 0..RESONATORS {
+                    freq[i] += beta * (f.target_freq[i] - freq[i]);
+                    bw[i] += beta * (f.target_bw[i] - bw[i]);
+                    let (g, k) = Resonator::tuning(freq[i], bw[i], f.internal_rate_hz());
+                    let (tg, tk) = f.tuning[i];
+                    let off = ((tg / g - 1.0).abs()).max((tk / k - 1.0).abs());
+                    worst = worst.max(off);
+                    if n % CONTROL_PERIOD == 0 {
+                        worst_end = worst_end.max(off);
+                    }
+                }
+            }
+            println!(
+                "{fs} Hz: tunings within {worst:.1e} of the one-pole's, {worst_end:.1e} at the periods' ends"
+            );
+            assert!(worst < 1e-3 && worst_end < 1e-10, "{fs}: {worst:e} {worst_end:e}");
+        }
+    }
 
     #[test]
     fn table_bandwidths_are_the_hawks_miller_formula() {

@@ -33,10 +33,25 @@ pub(super) struct Resonator {
     s2: f64,
 }
 
+/// A [`Resonator`]'s tuning: its integrator gain `g = tan(πF/fs)` and `1/Q`.
+pub(super) type Tuning = (f64, f64);
+
 impl Resonator {
     pub(super) fn set(&mut self, f_hz: f64, b_hz: f64, fs_hz: f64) {
+        self.tune(Self::tuning(f_hz, b_hz, fs_hz));
+    }
+
+    /// The tuning of a resonance of bandwidth `b_hz` at `f_hz`, at `fs_hz`.
+    pub(super) fn tuning(f_hz: f64, b_hz: f64, fs_hz: f64) -> Tuning {
         let (f, g) = prewarp(f_hz, fs_hz);
-        let k = damping(f, b_hz);
+        (g, damping(f, b_hz))
+    }
+
+    /// Takes the tuning `(g, k)`, keeping its state: a resonance whose tuning moves from
+    /// sample to sample, each sample's a resonance of its own, as a trapezoidal
+    /// state-variable filter takes modulation well (Zavalishin 2012, ch. 4).
+    #[inline]
+    pub(super) fn tune(&mut self, (g, k): Tuning) {
         self.k = k;
         self.a1 = 1.0 / (1.0 + g * (g + k));
         self.a2 = g * self.a1;
