@@ -12,4 +12,4 @@ pub use decimate::Decimator;
 pub use delay::{DelayLine, MAX_DELAY_SAMPLES};
 pub use noise::Noise;
 pub use simd::Simd;
-pub use smooth::{Glide, OnePole, smoothing_coefficient};
+pub use smooth::{Glide, OnePole, period_coefficient, smoothing_coefficient};

@@ -7,6 +7,12 @@ pub fn smoothing_coefficient(tau_s: f64, rate_hz: f64) -> f64 {
     if tau_s > 0.0 { 1.0 - (-1.0 / (tau_s * rate_hz)).exp() } else { 1.0 }
 }
 
+/// The coefficient of the same one-pole stepped once per `period` samples at `rate_hz`:
+/// `period` of its steps in one, `1 − (1 − β)^period`.
+pub fn period_coefficient(tau_s: f64, rate_hz: f64, period: usize) -> f64 {
+    1.0 - (1.0 - smoothing_coefficient(tau_s, rate_hz)).powi(period as i32)
+}
+
 /// A value gliding exponentially towards its target.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct OnePole {

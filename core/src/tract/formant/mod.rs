@@ -18,7 +18,7 @@ mod resonator;
 
 use super::radiation::{Differentiator, Radiation};
 use super::{Articulation, SMOOTHING_TIME_S, TractError, check_rate, smoothing_coefficient};
-use crate::dsp::Decimator;
+use crate::dsp::{Decimator, period_coefficient};
 use crate::period::CONTROL_PERIOD;
 use crate::voice_type::VoiceType;
 use crate::vowel::FormantTarget;
@@ -153,7 +153,7 @@ impl FormantFilter {
             u_prev: 0.0,
             decimator: (factor > 1).then(|| Decimator::new(factor)),
             beta_sample: smoothing_coefficient(SMOOTHING_TIME_S, fs_hz),
-            beta: glide_coefficient(fs_hz),
+            beta: period_coefficient(SMOOTHING_TIME_S, fs_hz, CONTROL_PERIOD),
             freq: [0.0; RESONATORS],
             bw: [0.0; RESONATORS],
             target_freq: [0.0; RESONATORS],
@@ -227,7 +227,7 @@ impl FormantFilter {
         }
         self.fs_hz = fs_hz;
         self.beta_sample = smoothing_coefficient(SMOOTHING_TIME_S, fs_hz);
-        self.beta = glide_coefficient(fs_hz);
+        self.beta = period_coefficient(SMOOTHING_TIME_S, fs_hz, CONTROL_PERIOD);
         self.ramp_left = 0;
         self.radiate = Differentiator::new(self.params.radiation, self.internal_rate_hz());
         self.consonant.set_rate(self.internal_rate_hz());
@@ -566,12 +566,6 @@ impl FormantFilter {
         }
         tunings
     }
-}
-
-/// The formants' glide per glide period at the host rate `fs_hz`: the one-pole of time
-/// constant [`SMOOTHING_TIME_S`] over [`CONTROL_PERIOD`] samples, `1 − (1 − β)^P`.
-fn glide_coefficient(fs_hz: f64) -> f64 {
-    smoothing_coefficient(SMOOTHING_TIME_S, fs_hz / CONTROL_PERIOD as f64)
 }
 
 /// The internal rate's factor at the host rate `fs_hz` (see [`MIN_FORMANT_RATE_HZ`]).

@@ -28,8 +28,8 @@ pub(super) fn junction(a: f64, b: f64, g: f64) -> (f64, f64) {
 /// [`junction`] in f32 for every junction of the sections `areas`: junction `j` (between
 /// sections `j` and `j + 1`) into `k[j]` and `t[j]`. One division (the gain over the sum)
 /// and one square root per junction, and every slice cut to one length first so that the
-/// loop runs in lanes: a gliding shape recomputes the junctions on every glide period.
-/// (An AVX2 build of this loop measured slower than the baseline one.)
+/// loop runs in lanes: a gliding shape recomputes the junctions on every glide period, in
+/// the kernel's lanes (`Shape::step`).
 #[inline(always)]
 pub(super) fn junctions(areas: &[f32], g: f32, k: &mut [f32], t: &mut [f32]) {
     let m = areas.len() - 1;

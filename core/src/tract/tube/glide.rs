@@ -5,7 +5,8 @@
 
 use super::layout::Layout;
 use super::ramp::GLIDE_PERIOD;
-use crate::tract::{SMOOTHING_TIME_S, smoothing_coefficient};
+use crate::dsp::period_coefficient;
+use crate::tract::SMOOTHING_TIME_S;
 
 /// The areas of the sections and of the lips, where they are and where they glide to.
 #[derive(Clone, Debug)]
@@ -35,8 +36,7 @@ impl Glide {
             lip_target: 0.0,
             morph: 0.0,
             gliding: false,
-            beta_period: 1.0
-                - (1.0 - smoothing_coefficient(SMOOTHING_TIME_S, fs_hz)).powi(GLIDE_PERIOD as i32),
+            beta_period: period_coefficient(SMOOTHING_TIME_S, fs_hz, GLIDE_PERIOD),
         }
     }
 

@@ -175,7 +175,6 @@ impl Tube {
     /// change by more than [`MAX_MOVE_SECTIONS`]: such a change is a jump
     /// ([`set_tract_length_cm`](Self::set_tract_length_cm)) or a crossfade, not a move.
     /// Never allocates.
-    #[inline(never)]
     pub fn move_tract_length_cm(&mut self, cm: f64) -> Result<bool, TractError> {
         check_length(cm)?;
         let grid = self.shape.grid_for(cm);
