@@ -55,9 +55,9 @@ impl Complex {
         Self { re: self.re * s, im: self.im * s }
     }
 
-    /// `self` to the power `m` (at least 1).
+    /// `self` to the power `m` (1 for `m` = 0).
     fn powi(self, m: usize) -> Self {
-        (1..m).fold(self, |acc, _| acc * self)
+        (0..m).fold(Self::ONE, |acc, _| acc * self)
     }
 
     fn norm(self) -> f64 {
@@ -313,6 +313,20 @@ mod tests {
     use crate::offline::formant_measure::{impulse_response, resonances_hz};
     use crate::tract::{LipModel, TubeParams};
     use crate::vowel::{Vowel, VowelData};
+
+    /// Integer powers are repeated products: z⁰ = 1, and zᵐ turns by m times z's angle
+    /// and scales by its norm to the m-th.
+    #[test]
+    fn integer_powers_are_products() {
+        let z = Complex::unit(0.3).scale(1.1);
+        assert_eq!(z.powi(0), Complex::ONE);
+        assert_eq!(z.powi(1), z);
+        for m in 2..6 {
+            let p = z.powi(m);
+            let want = Complex::unit(0.3 * m as f64).scale(1.1f64.powi(m as i32));
+            assert!((p - want).norm() < 1e-12, "z^{m} = {p:?}, not {want:?}");
+        }
+    }
 
     /// The model's peaks are the impulse response's, for every MRI vowel at three rates
     /// and both lip models, within 1e−4 (1.7e−5 measured; printed).
