@@ -200,8 +200,10 @@ pub(super) struct Nose {
     port_target_m2: f64,
     port_step_m2: f64,
     ramp_left: usize,
-    /// `vᵢ = √(Aᵢ/ΣA)` of the glottis's side, the lips' side and the nose at the junction.
+    /// `vᵢ = √(Aᵢ/ΣA)` of the glottis's side, the lips' side and the nose at the junction,
+    /// and the areas they were worked out from, m² (NaN before the first).
     v: (f64, f64, f64),
+    v_areas_m2: (f64, f64, f64),
     state: State,
 }
 
@@ -245,6 +247,7 @@ impl Nose {
             port_step_m2: 0.0,
             ramp_left: 0,
             v: (0.0, 0.0, 0.0),
+            v_areas_m2: (f64::NAN, f64::NAN, f64::NAN),
             state: State::Off,
         };
         nose.lay(params.tract_length_cm / TABLE_TRACT_LENGTH_CM, nose.nasal_gain);
@@ -404,8 +407,12 @@ impl Nose {
             State::Open => {
                 let (left, right) = sides_m2;
                 let port = self.port_m2.max(CLOSURE_FLOOR_M2);
-                let inv = 1.0 / (left + right + port);
-                self.v = ((left * inv).sqrt(), (right * inv).sqrt(), (port * inv).sqrt());
+                // Worked out anew only when an area moved (a held nasal's stand still).
+                if (left, right, port) != self.v_areas_m2 {
+                    self.v_areas_m2 = (left, right, port);
+                    let inv = 1.0 / (left + right + port);
+                    self.v = ((left * inv).sqrt(), (right * inv).sqrt(), (port * inv).sqrt());
+                }
             }
             State::RingingOut => {
                 let n = self.n;

@@ -429,9 +429,11 @@ fn solve(p0_pa: f64, start_pa: f64, ps_pa: f64, g: f64, k: f64, c: f64) -> f64 {
 /// bisection (about seven steps a sample in a nasal's murmur); in its square root the
 /// near end is smooth, F is increasing and convex (each term is), and Newton's steps
 /// converge from either side, from the right monotonically. Bisection remains only where a
-/// step would leave the bracket. Converged when a step moves x² by at most
-/// [`TOLERANCE_PA`], or the bracket has closed to it.
-#[inline]
+/// step would leave the bracket. Converged when the step just taken leaves x² within
+/// [`TOLERANCE_PA`] of the root by Newton's quadratic convergence (the error after a step
+/// `d` is about `F''/(2F')·d²`), or the bracket has closed to it: no step is taken only to
+/// see that the one before was small enough.
+#[inline(always)]
 fn root_in_square_root(q0: f64, start: f64, ps: f64, a: f64, b: f64, c: f64) -> f64 {
     let (mut lo, mut hi) = (0.0, ps.sqrt());
     let mut x = start.sqrt();
@@ -443,9 +445,14 @@ fn root_in_square_root(q0: f64, start: f64, ps: f64, a: f64, b: f64, c: f64) -> 
         } else {
             lo = x;
         }
-        let slope = 2.0 * c * x + a + b * x / rest.max(1e-9);
-        let next = x - f / slope;
-        if (next - x).abs() * (next + x) <= TOLERANCE_PA {
+        let inv_rest = 1.0 / rest.max(1e-9);
+        let inv_slope = 1.0 / (2.0 * c * x + a + b * x * inv_rest);
+        let next = x - f * inv_slope;
+        let d = next - x;
+        // F'' = 2c + b·Ps/(Ps − x²)^(3/2).
+        let curvature = 2.0 * c + b * ps * inv_rest * inv_rest * inv_rest;
+        let error = 0.5 * curvature * inv_slope * d * d;
+        if error * (next.abs() + x) <= TOLERANCE_PA {
             return next.clamp(lo, hi);
         }
         x = if next > lo && next < hi { next } else { 0.5 * (lo + hi) };
