@@ -256,6 +256,7 @@ struct Airflow<'a> {
 }
 
 impl SampleDriver for Airflow<'_> {
+    #[inline(always)]
     fn inputs(&mut self, source: &mut VoiceSource) -> SampleInputs {
         let (s, p, piece) = (self.s, self.period, self.piece);
         let (ps_note, level) = (piece.ps_note_pa[s], piece.level[s]);
@@ -280,6 +281,7 @@ impl SampleDriver for Airflow<'_> {
         SampleInputs { ps_pa, swing_m, gain: self.gain[s], moved: started || moved }
     }
 
+    #[inline(always)]
     fn take(&mut self, own: &mut [f64], host: &mut f64) {
         let (u, gain) = (self.aspiration_m3_per_s, self.gain[self.s]);
         *host += u;
