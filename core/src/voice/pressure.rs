@@ -93,10 +93,12 @@ impl PressureRamp {
     /// Pa: Ps as it is now, at the note's velocity.
     #[inline]
     pub(super) fn ps_note(&self, k: f64, shimmer: f64) -> f64 {
+        if !self.ps_moves {
+            return self.ps_standing(shimmer);
+        }
         let fraction = (self.in_period + k) * self.per_period;
         let (a, b) = self.ps;
-        let ps_full = if self.ps_moves { a + (b - a) * fraction } else { b };
-        ps_full * self.velocity_scale * shimmer
+        (a + (b - a) * fraction) * self.velocity_scale * shimmer
     }
 
     /// [`ps_note`](Self::ps_note) of a piece whose Ps stands.
