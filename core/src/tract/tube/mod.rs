@@ -468,6 +468,7 @@ impl<F: Inflow> Kernel for Block<'_, F> {
             // A vowel's host samples ask nothing of the nose or the noise: decided once
             // for the stretch, so that their loop is the tube's alone.
             if steps.consonant_possible(c) {
+                let junctions = steps.with_velum(c, junctions);
                 for (s, o) in samples {
                     let consonant = steps.host_sample(c, noise, s);
                     *o = host_sample(

@@ -73,6 +73,12 @@ const SILENT_ENERGY: f64 = 1e-24;
 /// every voice about its 100 Hz (an impulse through the held tube of `[M]`).
 const NASAL_LOSS_BANDWIDTH_HZ: f64 = 200.0;
 
+/// The waves each lattice holds, and the junctions' slots: enough for the longest tract's
+/// nose at the highest lattice rate (just under twice [`MIN_NOSE_RATE_HZ`]) in whole
+/// groups of junctions and one more (`the_longest_nose_fits`), fixed so that the steps'
+/// indices, clamped below it, need no checks.
+const WAVES: usize = 64;
+
 const FILE: &str = "assets/phonemes/nasal-tract.csv";
 const NASAL_CSV: &str = include_str!("../../../../assets/phonemes/nasal-tract.csv");
 const HEADER: &str = "kind,voice,index,length_cm,area_cm2,volume_cm3,attach_section,place_frac";
@@ -156,8 +162,8 @@ enum State {
 /// and the nostrils' radiation.
 #[derive(Clone, Debug)]
 struct Lattice {
-    fwd: Vec<f32>,
-    bwd: Vec<f32>,
+    fwd: [f32; WAVES],
+    bwd: [f32; WAVES],
     nostrils: LipReflection,
 }
 
@@ -171,9 +177,11 @@ pub(super) struct Nose {
     /// The lattices, one stepped per step of the tube, and the one whose turn it is.
     lattices: Vec<Lattice>,
     turn: usize,
-    /// The scale `s` it is laid at, and its sections.
+    /// The scale `s` it is laid at, its sections, and the junctions its steps scatter (in
+    /// whole groups, from junction 1).
     scale: f64,
     n: usize,
+    junctions: usize,
     /// Each section's area is `port_share·A_port + fixed_m2`, m²: the table's mean over
     /// its span, where the first table sections are the taper's (see [`Nose::lay`]).
     port_share: Vec<f64>,
@@ -183,8 +191,8 @@ pub(super) struct Nose {
     area_m2: Vec<f64>,
     /// Junction `j` between sections `j − 1` and `j` (index 0 unused), loss included, in
     /// f32 as the tube's (the waves scatter in the same lanes); zero from section `n` on.
-    k: Vec<f32>,
-    t: Vec<f32>,
+    k: [f32; WAVES],
+    t: [f32; WAVES],
     /// The loss gain per step of a lattice the nose's junctions were computed with: the
     /// tube's over as many steps times [`nasal_gain`](Self::nasal_gain).
     loss_gain: f64,
@@ -216,13 +224,10 @@ impl Nose {
         let rate_hz = internal_rate_hz / count as f64;
         let longest = super::TRACT_LENGTH_RANGE_CM.1 / TABLE_TRACT_LENGTH_CM;
         let most = sections_for(table, longest, rate_hz, params.speed_of_sound_m_per_s);
-        // The junctions scatter in whole groups of lanes (see `Steps::step`), those beyond
-        // the last section with k = t = 0.
-        let len = most.div_ceil(GROUP) * GROUP + GROUP + 1;
+        let len = most.min(WAVES);
         let zeros = || vec![0.0; len];
-        let zeros32 = || vec![0.0f32; len];
         let lattice =
-            || Lattice { fwd: zeros32(), bwd: zeros32(), nostrils: LipReflection::default() };
+            || Lattice { fwd: [0.0; WAVES], bwd: [0.0; WAVES], nostrils: LipReflection::default() };
         let mut nose = Self {
             table,
             params,
@@ -231,12 +236,13 @@ impl Nose {
             turn: 0,
             scale: 0.0,
             n: 2,
+            junctions: GROUP,
             port_share: zeros(),
             fixed_m2: zeros(),
             tapered: 0,
             area_m2: zeros(),
-            k: zeros32(),
-            t: zeros32(),
+            k: [0.0; WAVES],
+            t: [0.0; WAVES],
             loss_gain: 1.0,
             tube_gain: 1.0,
             nasal_gain: (-core::f64::consts::PI * NASAL_LOSS_BANDWIDTH_HZ / rate_hz).exp(),
@@ -269,8 +275,10 @@ impl Nose {
     fn lay(&mut self, scale: f64, g: f64) {
         let table = self.table;
         let c = self.params.speed_of_sound_m_per_s;
-        let most = self.k.len() - GROUP - 1;
-        let n = sections_for(table, scale, self.rate_hz, c).clamp(2, most);
+        // The junctions scatter in whole groups of lanes, those beyond the last section with
+        // k = t = 0, and the waves hold one more than them.
+        let most = (WAVES - 1) / GROUP * GROUP;
+        let n = sections_for(table, scale, self.rate_hz, c).clamp(2, most.min(self.fixed_m2.len()));
         let s2 = scale * scale;
         let points = table.areas_m2.len() as f64;
         let taper_end_m2 = table.areas_m2[TAPER_SECTIONS as usize];
@@ -301,6 +309,7 @@ impl Nose {
         self.tapered = tapered;
         self.scale = scale;
         self.n = n;
+        self.junctions = (n - 1).div_ceil(GROUP) * GROUP;
         self.k[n..].fill(0.0);
         self.t[n..].fill(0.0);
         self.loss_gain = g;
@@ -441,7 +450,7 @@ impl Nose {
     ) -> (f64, f64, f64) {
         let (vl, vr, vn) = self.v;
         let g = self.tube_gain;
-        let from_nose = f64::from(self.lattices[self.turn].bwd[0]);
+        let from_nose = self.arriving_at_port();
         let p = 2.0 * (vl * from_glottis + vr * from_lips + vn * from_nose);
         let to_lips = g * (vr * p - from_lips);
         let to_glottis = g * (vl * p - from_glottis);
@@ -454,8 +463,14 @@ impl Nose {
     /// closed port. Returns the flow out of the nostrils, m³/s.
     #[inline(always)]
     pub fn step_alone<L: Lanes>(&mut self, lanes: L) -> f64 {
-        let back = self.loss_gain * f64::from(self.lattices[self.turn].bwd[0]);
+        let back = self.loss_gain * self.arriving_at_port();
         self.step_branch(lanes, back)
+    }
+
+    /// The wave arriving at the port in the lattice whose turn it is.
+    #[inline(always)]
+    fn arriving_at_port(&self) -> f64 {
+        self.lattices.get(self.turn).map_or(0.0, |l| f64::from(l.bwd[0]))
     }
 
     /// The junctions and the nostrils of the lattice whose turn it is, `entering` its
@@ -463,15 +478,17 @@ impl Nose {
     /// follows.
     #[inline(always)]
     fn step_branch<L: Lanes>(&mut self, lanes: L, entering: f64) -> f64 {
-        let n = self.n;
+        // Below the arrays' length, as `lay` leaves them: clamped, so that no index needs
+        // a check.
+        let last = (self.n - 1).min(WAVES - 1);
+        let m = self.junctions.min(WAVES - 2);
         let turn = self.turn;
         self.turn = if turn + 1 == self.lattices.len() { 0 } else { turn + 1 };
-        let lattice = &mut self.lattices[turn];
+        let Some(lattice) = self.lattices.get_mut(turn) else { return 0.0 };
         // The junctions in whole groups, as the tube's: those from n on have k = t = 0 and
         // write zeros beyond the sections, and into bwd[n − 1], which the nostrils
         // overwrite.
-        let m = (n - 1).div_ceil(GROUP) * GROUP;
-        let arriving = f64::from(lattice.fwd[n - 1]);
+        let arriving = f64::from(lattice.fwd[last]);
         lanes.scatter_in_place(
             &self.k[1..=m],
             &self.t[1..=m],
@@ -480,7 +497,7 @@ impl Nose {
         );
         lattice.fwd[0] = entering as f32;
         let reflected = lattice.nostrils.tick(arriving, self.nostril_coefficients);
-        lattice.bwd[n - 1] = (self.loss_gain * reflected) as f32;
+        lattice.bwd[last] = (self.loss_gain * reflected) as f32;
         (arriving - reflected) * self.inv_sqrt_z_last
     }
 
@@ -591,6 +608,24 @@ mod tests {
         assert!(nose.area_m2[1] > nose.area_m2[0]);
         let (vl, vr, vn) = nose.v;
         assert!((vl * vl + vr * vr + vn * vn - 1.0).abs() < 1e-12);
+    }
+
+    /// The longest tract's nose at the highest lattice rate is laid whole: its sections'
+    /// junctions, in whole groups, and one wave more fit the lattices' arrays.
+    #[test]
+    fn the_longest_nose_fits() {
+        let rate_hz = 2.0 * MIN_NOSE_RATE_HZ - 1.0;
+        let table = nasal_table().unwrap();
+        let longest = super::super::TRACT_LENGTH_RANGE_CM.1 / TABLE_TRACT_LENGTH_CM;
+        let c = TubeParams::default().speed_of_sound_m_per_s;
+        let n = sections_for(table, longest, rate_hz, c);
+        assert!((n - 1).div_ceil(GROUP) * GROUP < WAVES, "{n} sections");
+        let params = TubeParams {
+            tract_length_cm: super::super::TRACT_LENGTH_RANGE_CM.1,
+            ..TubeParams::default()
+        };
+        let nose = Nose::new(params, rate_hz).unwrap();
+        assert_eq!((nose.lattices.len(), nose.sections()), (1, n));
     }
 
     /// The three-port junction conserves the waves' energy: what leaves it is what

@@ -196,8 +196,14 @@ pub(super) struct Steps<'a> {
     noise_pa: f64,
 }
 
-/// The junctions' reflections and transmissions a step scatters with, from junction 1.
-pub(super) type Junctions<'a> = (&'a [f32], &'a [f32]);
+/// The junctions' reflections and transmissions a step scatters with, from junction 1,
+/// and the junction the nose joins at (within the sections).
+#[derive(Clone, Copy)]
+pub(super) struct Junctions<'a> {
+    k: &'a [f32],
+    t: &'a [f32],
+    velum: usize,
+}
 
 impl Steps<'_> {
     /// The junctions of `c` that the steps scatter with (taken once for the steps with
@@ -205,7 +211,13 @@ impl Steps<'_> {
     #[inline(always)]
     pub fn junctions<'c>(&self, c: &'c Coefficients) -> Junctions<'c> {
         let m = self.junctions;
-        (&c.k[1..=m], &c.t[1..=m])
+        Junctions { k: &c.k[1..=m], t: &c.t[1..=m], velum: 1 }
+    }
+
+    /// `junctions` with the junction of `c` the nose joins at, for a consonant's steps.
+    #[inline(always)]
+    pub fn with_velum<'c>(&self, c: &Coefficients, junctions: Junctions<'c>) -> Junctions<'c> {
+        Junctions { velum: c.velum_junction.max(1).min(self.last), ..junctions }
     }
 
     /// The start of a host sample with the coefficients `c` and the turbulence source's
@@ -262,7 +274,7 @@ impl Steps<'_> {
         }
         // The waves arriving at the velum's junction, for the nose's three-port junction,
         // before the tube's junctions overwrite them.
-        let velum = c.velum_junction.max(1).min(self.last);
+        let velum = junctions.velum;
         let at_velum = (f64::from(self.fwd[velum - 1]), f64::from(self.bwd[velum]));
         let u_lips = self.tube_step(c, junctions, lanes, u);
         let u_nose = self.consonant_step(c, lanes, velum, at_velum);
@@ -275,7 +287,7 @@ impl Steps<'_> {
     fn tube_step<L: Lanes>(
         &mut self,
         c: &Coefficients,
-        (k, t): Junctions<'_>,
+        Junctions { k, t, .. }: Junctions<'_>,
         lanes: L,
         u: f64,
     ) -> f64 {
