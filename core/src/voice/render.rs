@@ -233,6 +233,7 @@ impl AirflowPiece {
             *ps_note = ramp.ps_note(k, shimmer + (1.0 - shimmer) * spread);
             piece.abducted |= u64::from(abduction_m2 >= p.voicing_area_m2) << i;
         }
+        voice.articulator.geometry(&piece.w[..n]);
         piece.held = voice.envelope.levels(&mut piece.level[..n]);
         piece
     }
@@ -262,7 +263,7 @@ impl SampleDriver for Airflow<'_> {
         let (ps_note, level) = (piece.ps_note_pa[s], piece.level[s]);
         let held = piece.held >> s & 1 != 0;
         let ps_lungs = ps_note * level * level;
-        let air = self.articulator.sample(ps_lungs, source.observe().a2_m2, piece.w[s]);
+        let air = self.articulator.sample(ps_lungs, source.observe().a2_m2, (s, piece.w[s]));
         let ps_pa = (ps_lungs - air.po_pa).max(0.0);
         let share = if ps_lungs > 0.0 { ps_pa / ps_lungs } else { 1.0 };
         let above_pa = ps_note * share - p.threshold_pa;

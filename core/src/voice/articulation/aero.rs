@@ -23,6 +23,7 @@
 //! has, whatever the vowel's own narrowings (which the vowels leave to the tract alone).
 
 use crate::dsp::Noise;
+use crate::period::CONTROL_PERIOD;
 
 /// The vocal tract's compliance for the man, m³/Pa: about 1 cm³ per cmH₂O, nearly all of
 /// it the yielding walls' (the air in a 50 cm³ tract adds 0.036 cm³/cmH₂O). The figure of
@@ -184,6 +185,28 @@ pub(crate) struct AeroSample {
     pub(crate) aspiration_m3_per_s: f64,
 }
 
+/// What the samples of a piece take from the constriction's and the port's geometry
+/// alone, which does not hang on the pressures ([`Aero::geometry`]), by sample: worked out
+/// before the samples themselves, in a loop of its own whose square roots and divisions
+/// run in lanes, so that they stay off the chain from one sample's Po to the next.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Geometry {
+    /// The area the constriction reaches, At, m², and its jet's speed over Bernoulli's
+    /// `√(2Po/ρ)`, `Asub/√(Asub² − At²)`.
+    reached_m2: [f64; CONTROL_PERIOD],
+    speedup: [f64; CONTROL_PERIOD],
+    /// The outlets' (the constriction's own orifice, `At·Asub/√(Asub² − At²)`, see the
+    /// module docs, and the port's) `A·√(2/ρ)`.
+    outlets: [f64; CONTROL_PERIOD],
+}
+
+impl Default for Geometry {
+    fn default() -> Self {
+        let zeros = [0.0; CONTROL_PERIOD];
+        Self { reached_m2: zeros, speedup: zeros, outlets: zeros }
+    }
+}
+
 /// The per-sample state; see the [module](self) docs.
 #[derive(Clone, Debug)]
 pub(super) struct Aero {
@@ -195,6 +218,8 @@ pub(super) struct Aero {
     po_steps_pa: (f64, f64),
     period: AeroPeriod,
     constants: PeriodConstants,
+    /// The geometry of the piece of the period being sampled ([`geometry`](Self::geometry)).
+    geometry: Geometry,
     /// C/dt of the period, m³/(Pa·s).
     compliance_rate: f64,
     /// The rise limit's coefficient per sample.
@@ -258,6 +283,7 @@ impl Aero {
             po_steps_pa: (0.0, 0.0),
             period,
             constants: period.constants(),
+            geometry: Geometry::default(),
             compliance_rate: COMPLIANCE_M3_PER_PA * fs_hz,
             rise: 1.0 - (-1.0 / (NOISE_RISE_S * fs_hz)).exp(),
             frication: NoiseSource::new(),
@@ -300,25 +326,46 @@ impl Aero {
         self.constants = p.constants();
     }
 
-    /// One sample `w` (0 exclusive to 1 inclusive) of the way through the period, with the
-    /// subglottal pressure `ps_pa` and the glottis's exit area `ag_m2` (the fold's latest):
-    /// the oral pressure, the flow out, and the noise sources.
+    /// The geometry of the next piece of the period, whose samples lie `w` of the way
+    /// through it (each 0 exclusive to 1 inclusive, at most [`CONTROL_PERIOD`]).
     #[inline]
-    pub(super) fn sample(&mut self, ps_pa: f64, ag_m2: f64, w: f64) -> AeroSample {
+    pub(super) fn geometry(&mut self, w: &[f64]) {
+        let (p, g) = (&self.period, &mut self.geometry);
+        let ((r0, r1), (v0, v1)) = (p.reached_m2, p.velum_m2);
+        let (sub, root2_rho) = (p.substrate_m2, self.constants.root2_rho);
+        let samples = g.reached_m2.iter_mut().zip(&mut g.speedup).zip(&mut g.outlets);
+        for (((reached, speedup), outlets), &w) in samples.zip(w) {
+            *reached = (r0 + (r1 - r0) * w).max(0.0);
+            let excess = (sub * sub - *reached * *reached).max(0.0).sqrt();
+            *speedup = if excess > 1e-3 * sub { sub / excess } else { 1e3 };
+            let velum = (v0 + (v1 - v0) * w).max(0.0);
+            *outlets = (*reached * *speedup + velum) * root2_rho;
+        }
+    }
+
+    /// [`sample_at`](Self::sample_at) the sample `w` of the way through the period.
+    #[cfg(test)]
+    fn sample(&mut self, ps_pa: f64, ag_m2: f64, w: f64) -> AeroSample {
+        self.geometry(&[w]);
+        self.sample_at(ps_pa, ag_m2, 0, w)
+    }
+
+    /// One sample, the `s`-th of the piece's geometry ([`geometry`](Self::geometry)), `w`
+    /// of the way through the period, with the subglottal pressure `ps_pa` and the
+    /// glottis's exit area `ag_m2` (the fold's latest): the oral pressure, the flow out,
+    /// and the noise sources.
+    #[inline]
+    pub(super) fn sample_at(&mut self, ps_pa: f64, ag_m2: f64, s: usize, w: f64) -> AeroSample {
+        let s = s.min(CONTROL_PERIOD - 1);
+        let g = &self.geometry;
+        let (reached, speedup, outlets) = (g.reached_m2[s], g.speedup[s], g.outlets[s]);
         let p = &self.period;
         let lerp = |(a, b): (f64, f64)| a + (b - a) * w;
-        let reached = lerp(p.reached_m2).max(0.0);
-        let sub = p.substrate_m2;
-        // The constriction's own orifice (see the module docs) and its jet's speed over
-        // Bernoulli's √(2Po/ρ): At·Asub/√(Asub² − At²) and Asub/√(Asub² − At²).
-        let excess = (sub * sub - reached * reached).max(0.0).sqrt();
-        let speedup = if excess > 1e-3 * sub { sub / excess } else { 1e3 };
         let orifice = reached * speedup;
         let k = &self.constants;
         let root2_rho = k.root2_rho;
         if p.constricted {
-            let velum = lerp(p.velum_m2).max(0.0);
-            let out = (orifice + velum) * root2_rho;
+            let out = outlets;
             let glottis = ag_m2.max(0.0) * k.root2_kt_rho;
             // Po carried on in the second order: its last change and that change's change.
             let (step, before) = self.po_steps_pa;
@@ -332,10 +379,9 @@ impl Aero {
         }
         let po = self.po_pa;
         let bernoulli = po.max(0.0).sqrt() * root2_rho;
-        let s2 = k.s2;
         let frication_pa = if p.constricted && p.frication_gain > 0.0 {
             let v = bernoulli * speedup;
-            let target = p.frication_gain * v * v * v * reached.sqrt() * taper(reached / s2);
+            let target = p.frication_gain * v * v * v * reached.sqrt() * taper(reached / k.s2);
             let white = self.noise.gaussian();
             let mut y = self.frication.sample(target, self.rise, white);
             let (c, lows) = &mut self.frication_high_pass;
@@ -445,14 +491,15 @@ fn root_in_square_root(q0: f64, start: f64, ps: f64, a: f64, b: f64, c: f64) -> 
         } else {
             lo = x;
         }
-        let inv_rest = 1.0 / rest.max(1e-9);
-        let inv_slope = 1.0 / (2.0 * c * x + a + b * x * inv_rest);
+        // With r = √(Ps − x²): F'·r = (2cx + a)·r + b·x and F''·r³ = 2c·r³ + b·Ps, the
+        // step and the error's test taken in these, so that a step divides once.
+        let r = rest.max(1e-9);
+        let inv_slope = r / ((2.0 * c * x + a) * r + b * x);
         let next = x - f * inv_slope;
         let d = next - x;
-        // F'' = 2c + b·Ps/(Ps − x²)^(3/2).
-        let curvature = 2.0 * c + b * ps * inv_rest * inv_rest * inv_rest;
-        let error = 0.5 * curvature * inv_slope * d * d;
-        if error * (next.abs() + x) <= TOLERANCE_PA {
+        let r3 = r * r * r;
+        let error_r3 = 0.5 * (2.0 * c * r3 + b * ps) * inv_slope * d * d;
+        if error_r3 * (next.abs() + x) <= TOLERANCE_PA * r3 {
             return next.clamp(lo, hi);
         }
         x = if next > lo && next < hi { next } else { 0.5 * (lo + hi) };

@@ -458,11 +458,19 @@ impl Articulator {
         })
     }
 
-    /// One sample of the airflow (see [`aero`]), `w` of the way through the period: the
-    /// subglottal pressure `ps_pa` and the glottis's exit area `ag_m2`.
+    /// The airflow's geometry of the next piece of the period, whose samples lie `w` of
+    /// the way through it (see [`aero`]).
     #[inline]
-    pub(crate) fn sample(&mut self, ps_pa: f64, ag_m2: f64, w: f64) -> AeroSample {
-        self.aero.sample(ps_pa, ag_m2, w)
+    pub(crate) fn geometry(&mut self, w: &[f64]) {
+        self.aero.geometry(w);
+    }
+
+    /// One sample of the airflow (see [`aero`]), the `s`-th of the piece, `w` of the way
+    /// through the period: the subglottal pressure `ps_pa` and the glottis's exit area
+    /// `ag_m2`.
+    #[inline]
+    pub(crate) fn sample(&mut self, ps_pa: f64, ag_m2: f64, (s, w): (usize, f64)) -> AeroSample {
+        self.aero.sample_at(ps_pa, ag_m2, s, w)
     }
 
     /// The glottal area below which the folds vibrate, for this voice, m².
